@@ -1,0 +1,75 @@
+//! Command-line interface: clap definitions and the commands. The only module that prints.
+
+use clap::{Parser, Subcommand};
+
+pub mod bench;
+pub mod field;
+pub mod force;
+pub mod md;
+pub mod nonadditivity;
+pub mod phase;
+pub mod reproduce;
+pub mod state;
+pub mod structure;
+pub mod validate;
+
+/// grancasimir: fluctuation-induced forces between intruders in a randomly driven granular fluid.
+///
+/// Reduced units throughout: small-disk radius r = 1, mass m = 1, temperatures in units of the mean-field steady
+/// temperature T_0; forces in T_0/r. Cartesian force components act on the intruder along +x/+y; the pair force
+/// F_AB follows SSW12 (F_AB > 0 is repulsion).
+#[derive(Debug, Parser)]
+#[command(name = "grancasimir", version, about, long_about = None)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print the homogeneous-state table (EOS, Enskog, transport, T_0, xi) of a state point.
+    State(state::Args),
+    /// Structure factors and the pressure integrand g(k) of the driven fluid, as CSV (and a figure).
+    Structure(structure::Args),
+    /// Fluctuation-induced force on every intruder of a configuration.
+    Force(force::Args),
+    /// Nonadditivity: the force on a target intruder against the sum of its pair forces.
+    Nonadditivity(nonadditivity::Args),
+    /// Phase-diagram slice of the sign of the pair force.
+    Phase(phase::Args),
+    /// Force field on a test intruder around a fixed configuration, with trajectories and equilibria.
+    Field(field::Args),
+    /// Regenerate every theory figure and table of SSW12 (the main job).
+    Reproduce(reproduce::Args),
+    /// Event-driven MD simulation of the driven fluid with immobile intruders.
+    Md(md::Args),
+    /// Speed benchmarks.
+    Bench(bench::Args),
+    /// Theory against simulation, side by side.
+    Validate(validate::Args),
+}
+
+/// Run the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::State(a) => state::run(a),
+        Command::Structure(a) => structure::run(a),
+        Command::Force(a) => force::run(a),
+        Command::Nonadditivity(a) => nonadditivity::run(a),
+        Command::Phase(a) => phase::run(a),
+        Command::Field(a) => field::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
+        Command::Md(a) => md::run(a),
+        Command::Bench(a) => bench::run(a),
+        Command::Validate(a) => validate::run(a),
+    }
+}
+
+/// Print warnings to stderr, one per line.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}

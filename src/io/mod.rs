@@ -1,0 +1,4 @@
+//! The only modules besides `plot` that touch files: TOML configurations, CSV output, checkpoints.
+
+pub mod config;
+pub mod csv_out;

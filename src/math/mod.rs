@@ -1,0 +1,1 @@
+//! Numerical building blocks: small dense solves, quadrature wrappers, root finding.

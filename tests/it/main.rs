@@ -1,0 +1,8 @@
+//! The one integration-test binary: public API and the real binary.
+
+mod common;
+mod forces;
+mod maps;
+mod md;
+mod theory;
+mod validate;
