@@ -1,4 +1,5 @@
 //! Numerical building blocks: small dense solves, quadrature wrappers, root finding.
 
+pub mod contour;
 pub mod fixed_points;
 pub mod ode;
