@@ -1,1 +1,5 @@
 //! Numerical building blocks: small dense solves, quadrature wrappers, root finding.
+
+pub mod grid;
+pub mod lyapunov;
+pub mod roots;

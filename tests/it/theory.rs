@@ -1,1 +1,441 @@
-//! Integration tests: theory.
+//! Integration tests: theory (docs/theory.md sections 2-5 and 7.1-7.3) through the public API and the binary.
+
+use grancasimir::theory::{critical_packing_fraction, DrivenFluid, ModelOptions};
+use grancasimir::StatePoint;
+
+/// Reference values of docs/theory.md section 7 are given to 4-5 digits: "about 1e-3 relative".
+const REFERENCE_TOLERANCE: f64 = 1e-3;
+/// Closed forms versus the Lyapunov route (section 7.1): 1e-10 relative.
+const SOLVER_AGREEMENT: f64 = 1e-10;
+/// Elastic-limit identities (section 7.1): exact up to rounding in a few dozen flops.
+const ELASTIC_TOLERANCE: f64 = 1e-12;
+
+fn fluid(phi: f64, alpha: f64) -> DrivenFluid {
+    DrivenFluid::new(
+        &StatePoint::new(phi, alpha).unwrap(),
+        &ModelOptions::default(),
+    )
+    .unwrap()
+}
+
+fn fluid_with(phi: f64, alpha: f64, options: ModelOptions) -> DrivenFluid {
+    DrivenFluid::new(&StatePoint::new(phi, alpha).unwrap(), &options).unwrap()
+}
+
+fn assert_rel(actual: f64, expected: f64, tolerance: f64, what: &str) {
+    let rel = (actual - expected).abs() / expected.abs();
+    assert!(
+        rel <= tolerance,
+        "{what}: got {actual}, expected {expected} (relative error {rel:.3e} > {tolerance:.1e})"
+    );
+}
+
+/// Absolute tolerance for reference entries printed with few significant digits (e.g. -1.529e-4 with 4 digits
+/// but a value that is itself a small remainder): half a unit in the last printed digit.
+fn assert_printed(actual: f64, expected: f64, last_digit: f64, what: &str) {
+    let tol = (REFERENCE_TOLERANCE * expected.abs()).max(0.5 * last_digit);
+    assert!(
+        (actual - expected).abs() <= tol,
+        "{what}: got {actual}, expected {expected} (tolerance {tol:.2e})"
+    );
+}
+
+#[test]
+fn state_table_reference_values() {
+    // docs/theory.md section 7.2, alpha = 0.8:
+    // phi, n, chi, g_n, omega, l*, Z, f', n f'', nu, nu_l, D_T, g_eq
+    let rows: [[f64; 13]; 4] = [
+        [
+            0.24, 0.07639, 1.5495, 1.5143, 0.8393, 1.4934, 1.7438, 2.8700, 3.3523, 2.6622, 3.5014,
+            12.406, 0.5840,
+        ],
+        [
+            0.40, 0.12732, 2.2917, 2.1212, 2.0687, 0.6058, 2.8333, 6.7222, 15.741, 2.8102, 4.8789,
+            12.975, 1.1708,
+        ],
+        [
+            0.57, 0.18144, 4.0596, 3.3189, 5.2221, 0.2400, 5.6280, 20.988, 92.824, 4.7141, 9.9362,
+            20.534, 2.2114,
+        ],
+        [
+            0.66, 0.21008, 6.1527, 4.4764, 9.1642, 0.1368, 9.1215, 45.477, 287.196, 7.3768, 16.541,
+            31.113, 3.1576,
+        ],
+    ];
+    let names = [
+        "n", "chi", "g_n", "omega", "l*", "Z", "f'", "n f''", "nu", "nu_l", "D_T", "g_eq",
+    ];
+    for row in rows {
+        let t = fluid(row[0], 0.8).table();
+        let got = [
+            t.number_density,
+            t.contact_value,
+            t.collision_density_exponent,
+            t.collision_frequency,
+            t.mean_free_path,
+            t.compressibility_factor,
+            t.first_derivative,
+            t.density_times_second_derivative,
+            t.transport.kinematic_viscosity,
+            t.transport.longitudinal_viscosity,
+            t.transport.thermal_diffusivity,
+            t.equilibrium_plateau,
+        ];
+        for (i, name) in names.iter().enumerate() {
+            assert_rel(
+                got[i],
+                row[i + 1],
+                REFERENCE_TOLERANCE,
+                &format!("{name} at phi = {}", row[0]),
+            );
+        }
+    }
+    // gamma_0 omega (section 7.2) and xi_perp (section 4.3).
+    assert_rel(
+        fluid(0.24, 0.8).cooling_rate(),
+        0.07553,
+        REFERENCE_TOLERANCE,
+        "gamma_0 omega at 0.24",
+    );
+    assert_rel(
+        fluid(0.66, 0.8).cooling_rate(),
+        0.8248,
+        REFERENCE_TOLERANCE,
+        "gamma_0 omega at 0.66",
+    );
+    assert_rel(
+        fluid(0.24, 0.8).table().transverse_correlation_length,
+        5.94,
+        1e-3,
+        "xi_perp at 0.24",
+    );
+    assert_rel(
+        fluid(0.66, 0.8).table().transverse_correlation_length,
+        2.99,
+        2e-3,
+        "xi_perp at 0.66",
+    );
+    assert_eq!(fluid(0.24, 0.8).cutoff_length(), 2.0);
+}
+
+#[test]
+fn mean_field_temperature_from_driving_strength() {
+    // docs/theory.md section 2: xi = 1, phi = 0.66, alpha = 0.8 gives T_0 = 0.71629.
+    let point = StatePoint::new(0.66, 0.8)
+        .unwrap()
+        .with_driving_strength(1.0)
+        .unwrap();
+    let f = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
+    assert_rel(f.temperature(), 0.71629, 1e-5, "T_0");
+    assert_rel(f.table().driving_strength, 1.0, 1e-12, "xi round trip");
+}
+
+/// Section 7.3 tables: k, S_nn/n, S_nT/T, S_TT n/T^2, S_par/T, S_perp/T, g/T, g_ex/T.
+const TABLE_024: [[f64; 8]; 6] = [
+    [
+        0.01, 27.69, -27.638, 28.039, 31.278, 284.73, -32.908, -33.492,
+    ],
+    [
+        0.03, 3.2121, -2.9317, 3.1441, 4.1064, 32.525, -3.0303, -3.6143,
+    ],
+    [
+        0.10, 0.5653, -0.25540, 0.71812, 1.1771, 3.8373, 0.21455, -0.36947,
+    ],
+    [
+        0.30, 0.4084, -0.048992, 0.87550, 1.0868, 1.3153, 0.54400, -0.040021,
+    ],
+    [
+        1.00, 0.3588, -0.006101, 0.98286, 1.0191, 1.0284, 0.58387, -1.529e-4,
+    ],
+    [
+        3.00, 0.3497, -0.000710, 0.99799, 1.0024, 1.0032, 0.58409, 6.64e-5,
+    ],
+];
+const TABLE_066: [[f64; 8]; 6] = [
+    [
+        0.01, 7.3971, -22.020, 65.876, 135.53, 1119.1, 60.793, 57.635,
+    ],
+    [
+        0.03, 0.83213, -2.4289, 7.4209, 15.687, 125.23, 9.0320, 5.8744,
+    ],
+    [
+        0.10, 0.088737, -0.21006, 0.89818, 2.1194, 12.181, 3.1896, 0.031974,
+    ],
+    [
+        0.30, 0.030659, -0.029618, 0.69369, 1.1241, 2.2423, 3.0556, -0.10201,
+    ],
+    [
+        1.00, 0.023716, -0.004530, 0.93356, 1.0372, 1.1118, 3.1995, 0.041918,
+    ],
+    [
+        3.00, 0.022221, -0.000570, 0.99136, 1.0053, 1.0124, 3.1650, 0.0073785,
+    ],
+];
+
+fn check_structure_table(phi: f64, table: &[[f64; 8]; 6]) {
+    let f = fluid(phi, 0.8);
+    let (n, t) = (f.table().number_density, f.temperature());
+    let names = [
+        "S_nn/n",
+        "S_nT/T",
+        "S_TT n/T^2",
+        "S_par/T",
+        "S_perp/T",
+        "g/T",
+        "g_ex/T",
+    ];
+    for row in table {
+        let k = row[0];
+        let s = f.structure_factors(k);
+        let got = [
+            s.s_nn / n,
+            s.s_nt / t,
+            s.s_tt * n / (t * t),
+            s.s_par / t,
+            s.s_perp / t,
+            f.integrand(k) / t,
+            f.excess_integrand(k) / t,
+        ];
+        for (i, name) in names.iter().enumerate() {
+            let expected = row[i + 1];
+            // The last printed digit of small remainders (g_ex at large k, S_nT at k = 3) sets the tolerance.
+            let digits = if expected.abs() < 1e-2 { 1e-6 } else { 0.0 };
+            let what = format!("{name} at phi = {phi}, k = {k}");
+            assert_printed(got[i], expected, digits, &what);
+        }
+    }
+}
+
+#[test]
+fn structure_factor_reference_table_phi_024() {
+    check_structure_table(0.24, &TABLE_024);
+}
+
+#[test]
+fn structure_factor_reference_table_phi_066() {
+    check_structure_table(0.66, &TABLE_066);
+}
+
+#[test]
+fn amplitudes_reference_values() {
+    // docs/theory.md section 5.3.
+    for (phi, s2, g2) in [
+        (0.24, 2.1062e-4, -3.3667e-3),
+        (0.40, 3.3036e-4, -4.2443e-3),
+        (0.66, 1.5517e-4, 5.8233e-3),
+    ] {
+        let f = fluid(phi, 0.8);
+        assert_rel(
+            f.density_amplitude(),
+            s2,
+            REFERENCE_TOLERANCE,
+            &format!("S2 at {phi}"),
+        );
+        assert_rel(
+            f.integrand_amplitude(),
+            g2,
+            REFERENCE_TOLERANCE,
+            &format!("G2 at {phi}"),
+        );
+    }
+    // 0.57 is near phi*, G2 is printed to 3 digits.
+    let f = fluid(0.57, 0.8);
+    assert_rel(
+        f.density_amplitude(),
+        2.4230e-4,
+        REFERENCE_TOLERANCE,
+        "S2 at 0.57",
+    );
+    assert!(
+        (f.integrand_amplitude() - -3.52e-5).abs() < 0.01e-5,
+        "G2 at 0.57: {}",
+        f.integrand_amplitude()
+    );
+}
+
+#[test]
+fn critical_packing_fraction_is_0_5707() {
+    let phi_star = critical_packing_fraction().unwrap();
+    assert!((phi_star - 0.5707).abs() < 1e-4, "phi* = {phi_star}");
+}
+
+#[test]
+fn closed_forms_match_lyapunov_solver() {
+    let mut worst = 0.0_f64;
+    for &phi in &[0.1, 0.24, 0.4, 0.57, 0.66] {
+        for &alpha in &[0.5, 0.8, 0.95, 1.0] {
+            for &kick in &[false, true] {
+                let options = ModelOptions {
+                    kick_temperature_noise: kick,
+                    ..Default::default()
+                };
+                let f = fluid_with(phi, alpha, options);
+                for i in 0..=40 {
+                    let k = 1e-3 * 10f64.powf(4.0 * i as f64 / 40.0);
+                    let a = f.structure_factors(k);
+                    let b = f.structure_factors_lyapunov(k).unwrap();
+                    for (x, y, name) in [
+                        (a.s_nn, b.s_nn, "s_nn"),
+                        (a.s_nt, b.s_nt, "s_nt"),
+                        (a.s_tt, b.s_tt, "s_tt"),
+                        (a.s_par, b.s_par, "s_par"),
+                        (a.s_perp, b.s_perp, "s_perp"),
+                    ] {
+                        // At alpha = 1, S_nT is zero: compare against the scale T.
+                        let scale = if name == "s_nt" {
+                            y.abs().max(f.temperature() * 1e-3)
+                        } else {
+                            y.abs()
+                        };
+                        let rel = (x - y).abs() / scale;
+                        worst = worst.max(rel);
+                        assert!(
+                            rel < SOLVER_AGREEMENT,
+                            "{name} phi={phi} alpha={alpha} kick={kick} k={k}: {x} vs {y} ({rel:.2e})"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(worst < SOLVER_AGREEMENT);
+}
+
+#[test]
+fn elastic_limit_is_equilibrium() {
+    for &phi in &[0.1, 0.24, 0.5, 0.66] {
+        for &t in &[1.0, 2.5] {
+            let point = StatePoint::new(phi, 1.0)
+                .unwrap()
+                .with_temperature(t)
+                .unwrap();
+            let f = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
+            let eos = f.equation_of_state();
+            let n = eos.number_density;
+            for &k in &[1e-3, 0.1, 1.0, 10.0] {
+                let s = f.structure_factors(k);
+                assert!((s.s_nn * eos.first_derivative / n - 1.0).abs() < ELASTIC_TOLERANCE);
+                assert!((s.s_tt * n / (t * t) - 1.0).abs() < ELASTIC_TOLERANCE);
+                assert!((s.s_nt / t).abs() < ELASTIC_TOLERANCE);
+                assert!((s.s_par / t - 1.0).abs() < ELASTIC_TOLERANCE);
+                assert!((s.s_perp / t - 1.0).abs() < ELASTIC_TOLERANCE);
+                assert!(f.excess_integrand(k).abs() < ELASTIC_TOLERANCE * f.equilibrium_plateau());
+            }
+            assert_eq!(f.density_amplitude(), 0.0);
+        }
+    }
+}
+
+#[test]
+fn small_k_slaving_limits() {
+    // docs/theory.md section 4.6. Corrections are O((k/k_a)^2) with k_a ~ 0.09 at alpha = 0.8; at k = 1e-5
+    // that is ~1e-8, so 1e-6 relative is a safe stated tolerance.
+    const SLAVING_TOLERANCE: f64 = 1e-6;
+    let k = 1e-5;
+    for &phi in &[0.24, 0.4, 0.66] {
+        for &kick in &[false, true] {
+            let options = ModelOptions {
+                kick_temperature_noise: kick,
+                ..Default::default()
+            };
+            let f = fluid_with(phi, 0.8, options);
+            let eos = *f.equation_of_state();
+            let (n, t, g_n) = (
+                eos.number_density,
+                f.temperature(),
+                eos.collision_density_exponent,
+            );
+            let s = f.structure_factors(k);
+            let slave = 2.0 * g_n * t / (3.0 * n);
+            assert_rel(s.s_nt / s.s_nn, -slave, SLAVING_TOLERANCE, "S_nT/S_nn");
+            assert_rel(
+                s.s_tt / s.s_nn,
+                slave * slave,
+                SLAVING_TOLERANCE,
+                "S_TT/S_nn",
+            );
+            let c_eff2 =
+                t * (eos.first_derivative - (2.0 / 3.0) * g_n * eos.pressure_over_temperature / n);
+            assert_rel(s.s_par, c_eff2 * s.s_nn / n, SLAVING_TOLERANCE, "S_par");
+            assert_rel(
+                k * k * s.s_nn,
+                f.density_amplitude(),
+                SLAVING_TOLERANCE,
+                "k^2 S_nn",
+            );
+            assert_rel(
+                k * k * f.integrand(k),
+                f.integrand_amplitude(),
+                1e-4,
+                "k^2 g",
+            );
+        }
+    }
+    // Section 7.1: closed-form S2 matches the solver at k = 1e-3 to 5 digits.
+    let f = fluid(0.66, 0.8);
+    let s = f.structure_factors_lyapunov(1e-3).unwrap();
+    assert_rel(
+        1e-6 * s.s_nn,
+        f.density_amplitude(),
+        1e-3,
+        "k^2 S_nn at 1e-3 (solver)",
+    );
+}
+
+#[test]
+fn transport_scaling_changes_only_the_scaled_coefficient() {
+    let f = fluid(0.66, 0.8);
+    let g = f.with_transport_scaling(1.0, 1.2, 0.8).unwrap();
+    assert_rel(
+        g.transport().longitudinal_viscosity,
+        1.2 * f.transport().longitudinal_viscosity,
+        1e-15,
+        "nu_l",
+    );
+    assert_rel(
+        g.transport().thermal_diffusivity,
+        0.8 * f.transport().thermal_diffusivity,
+        1e-15,
+        "D_T",
+    );
+    assert_eq!(
+        g.transport().kinematic_viscosity,
+        f.transport().kinematic_viscosity
+    );
+    assert!(f.with_transport_scaling(0.0, 1.0, 1.0).is_err());
+    // The identity scaling reproduces the default exactly.
+    let h = f.with_transport_scaling(1.0, 1.0, 1.0).unwrap();
+    assert_eq!(h.excess_integrand(0.1), f.excess_integrand(0.1));
+}
+
+#[test]
+fn sonine_and_mean_free_path_switches() {
+    use grancasimir::theory::MeanFreePath;
+    // Section 2: at alpha = 0.8, 1 + 3 a_2/16 = 0.9975.
+    let options = ModelOptions {
+        sonine_correction: true,
+        ..Default::default()
+    };
+    let f = fluid_with(0.66, 0.8, options);
+    assert_rel(f.table().sonine_factor, 0.9975, 1e-4, "Sonine factor");
+    assert_rel(
+        f.cooling_rate(),
+        0.8248 * f.table().sonine_factor,
+        REFERENCE_TOLERANCE,
+        "Sonine cooling",
+    );
+    // l_0 is 12.8 % larger than l*.
+    let options = ModelOptions {
+        mean_free_path: MeanFreePath::ThermalSpeed,
+        ..Default::default()
+    };
+    let g = fluid_with(0.24, 0.8, options);
+    assert_rel(
+        g.mean_free_path() / fluid(0.24, 0.8).mean_free_path(),
+        2.0 / std::f64::consts::PI.sqrt(),
+        1e-12,
+        "l_0/l*",
+    );
+    // phi = 0.10: r* = l* = 4.70 r (section 7.4).
+    assert_rel(fluid(0.10, 0.8).cutoff_length(), 4.70, 2e-3, "r* at 0.10");
+}
