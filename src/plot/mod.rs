@@ -20,3 +20,5 @@ pub fn register_fonts() {
         );
     });
 }
+
+pub mod lines;
