@@ -269,6 +269,7 @@ macro_rules! draw_chart {
         let mut chart = ChartBuilder::on($area)
             .caption(&panel.title, ("sans-serif", 22))
             .margin(12)
+            .margin_right(30)
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d($xspec, $yspec)
@@ -280,6 +281,8 @@ macro_rules! draw_chart {
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 17))
             .light_line_style(RGBColor(235, 235, 235))
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
             .draw()
             .map_err(|e| e.to_string())?;
         for series in &panel.series {
@@ -337,6 +340,18 @@ macro_rules! draw_chart {
             .map_err(|e| e.to_string())?;
         Ok(())
     }};
+}
+
+/// Tick labels: plain decimals between 0.01 and 1e4, otherwise `1e-5` style.
+fn tick_label(v: &f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-2..1e4).contains(&a) {
+        let s = format!("{v:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:e}")
+    }
 }
 
 fn draw_panel<DB: DrawingBackend>(

@@ -439,3 +439,167 @@ fn sonine_and_mean_free_path_switches() {
     // phi = 0.10: r* = l* = 4.70 r (section 7.4).
     assert_rel(fluid(0.10, 0.8).cutoff_length(), 4.70, 2e-3, "r* at 0.10");
 }
+
+// ---------------------------------------------------------------------------------------------------------------
+// The real binary: bad input gives a clear message and a non-zero exit; the acceptance numbers.
+
+mod cli {
+    use crate::common::run_cli;
+
+    fn stderr_of(args: &[&str]) -> String {
+        let out = run_cli(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    }
+
+    fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("grancasimir-theory-it-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    /// The data row of a single-k structure CSV, by column name.
+    fn structure_row(args: &[&str]) -> std::collections::HashMap<String, f64> {
+        let out = run_cli(args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(
+            header,
+            ["k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex"]
+        );
+        let values: Vec<f64> = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        header.iter().map(|h| h.to_string()).zip(values).collect()
+    }
+
+    #[test]
+    fn structure_acceptance_numbers() {
+        let n066 = 0.66 / std::f64::consts::PI;
+        let row = structure_row(&["structure", "--phi", "0.66", "--alpha", "0.8", "--k", "0.1"]);
+        let s_nn_over_n = row["s_nn"] / n066;
+        assert!(
+            (s_nn_over_n / 0.088737 - 1.0).abs() < 1e-3,
+            "s_nn/n = {s_nn_over_n}"
+        );
+        let row = structure_row(&["structure", "--phi", "0.24", "--k", "0.01"]);
+        assert!(
+            (row["s_nt"] / -27.638 - 1.0).abs() < 1e-3,
+            "s_nt/T = {}",
+            row["s_nt"]
+        );
+    }
+
+    #[test]
+    fn config_file_gives_the_same_state_and_flags_override() {
+        let path = temp_file(
+            "state.toml",
+            "phi = 0.24\nalpha = 0.8\nk = [0.01]\n[model]\nkick_t_noise = false\n",
+        );
+        let p = path.to_str().unwrap();
+        let from_file = structure_row(&["structure", "--config", p]);
+        assert!((from_file["s_nt"] / -27.638 - 1.0).abs() < 1e-3);
+        let overridden =
+            structure_row(&["structure", "--config", p, "--phi", "0.66", "--k", "0.1"]);
+        assert!((overridden["s_nn"] / (0.66 / std::f64::consts::PI) / 0.088737 - 1.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn state_prints_the_table() {
+        let out = run_cli(&["state", "--phi", "0.66", "--alpha", "0.8"]);
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).unwrap();
+        for needle in [
+            "chi", "g_n", "omega", "l*", "f'", "n f''", "nu_l", "D_T", "g_eq", "T_0", "xi", "S2",
+            "G2", "287.19",
+        ] {
+            assert!(text.contains(needle), "missing {needle} in\n{text}");
+        }
+        let out = run_cli(&["state", "--phi", "0.75", "--alpha", "0.8"]);
+        assert!(out.status.success());
+        assert!(String::from_utf8_lossy(&out.stderr).contains("warning"));
+    }
+
+    #[test]
+    fn bad_packing_fraction() {
+        let e = stderr_of(&["state", "--phi", "1.2", "--alpha", "0.8"]);
+        assert!(
+            e.contains("phi") && e.contains("1.2") && e.contains("0 < phi < 0.9069"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn bad_restitution() {
+        let e = stderr_of(&["state", "--phi", "0.5", "--alpha", "0"]);
+        assert!(e.contains("alpha") && e.contains("0 < alpha <= 1"), "{e}");
+    }
+
+    #[test]
+    fn negative_wavenumber() {
+        let e = stderr_of(&["structure", "--phi", "0.5", "--k", "0.1,-0.5"]);
+        assert!(
+            e.contains("`k`") && e.contains("-0.5") && e.contains("k > 0"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn unknown_config_key() {
+        let path = temp_file("unknown.toml", "phi = 0.5\nalpah = 0.8\n");
+        let e = stderr_of(&["state", "--config", path.to_str().unwrap()]);
+        assert!(e.contains("alpah") && e.contains("unknown.toml"), "{e}");
+    }
+
+    #[test]
+    fn malformed_config_file() {
+        let path = temp_file("malformed.toml", "phi = = 0.5\n");
+        let e = stderr_of(&["structure", "--config", path.to_str().unwrap()]);
+        assert!(
+            e.contains("malformed.toml") && e.contains("configuration file"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn structure_writes_csv_and_figure() {
+        let dir =
+            std::env::temp_dir().join(format!("grancasimir-structure-it-{}", std::process::id()));
+        let csv = dir.join("sf.csv");
+        let png = dir.join("sf.png");
+        let out = run_cli(&[
+            "structure",
+            "--phi",
+            "0.24,0.66",
+            "--points",
+            "30",
+            "--out",
+            csv.to_str().unwrap(),
+            "--plot",
+            png.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(dir.join("sf_phi0.66.csv")).unwrap();
+        assert!(text.starts_with("# grancasimir"));
+        assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 31);
+        assert!(dir.join("sf_phi0.24.csv").exists());
+        assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
