@@ -80,11 +80,14 @@ impl Series {
     }
 }
 
+/// Several disjoint polylines of `(x, y)` points.
+pub type Polylines = Vec<Vec<(f64, f64)>>;
+
 /// Split `points` by the sign of `y` into contiguous runs; returns `(positive runs, negative runs)` with `|y|`,
 /// for drawing a sign-changing quantity on a log axis (e.g. solid where positive, dashed where negative).
-pub fn split_by_sign(points: &[(f64, f64)]) -> (Vec<Vec<(f64, f64)>>, Vec<Vec<(f64, f64)>>) {
-    let mut positive: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut negative: Vec<Vec<(f64, f64)>> = Vec::new();
+pub fn split_by_sign(points: &[(f64, f64)]) -> (Polylines, Polylines) {
+    let mut positive: Polylines = Vec::new();
+    let mut negative: Polylines = Vec::new();
     let mut last_sign: Option<bool> = None;
     for &(x, y) in points {
         let sign = y >= 0.0;
