@@ -2,4 +2,7 @@
 
 pub mod contour;
 pub mod fixed_points;
+pub mod grid;
+pub mod lyapunov;
 pub mod ode;
+pub mod roots;

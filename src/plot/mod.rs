@@ -23,6 +23,7 @@ pub fn register_fonts() {
 
 pub mod colour;
 pub mod heatmap;
+pub mod lines;
 pub mod vector_field;
 
 use crate::error::{Error, Result};
