@@ -4,6 +4,7 @@
 pub mod equation_of_state;
 pub mod fluid;
 pub mod hydrodynamics;
+pub mod maps;
 pub mod options;
 pub mod transport;
 
