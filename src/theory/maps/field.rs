@@ -225,7 +225,10 @@ mod tests {
                 t.path.stop
             );
         }
-        assert!(map.forces[20][12].is_none(), "the node at (30, 50) is excluded");
+        assert!(
+            map.forces[20][12].is_none(),
+            "the node at (30, 50) is excluded"
+        );
         assert!(map.attractive_fraction > 0.0 && map.attractive_fraction < 1.0);
         assert!(!map.attractive_outline.is_empty());
     }

@@ -2,3 +2,4 @@
 //! test intruder (SSW12 Figs. 4-5).
 
 pub mod field;
+pub mod phase;
