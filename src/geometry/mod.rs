@@ -3,6 +3,8 @@
 //! Positions are in units of the small-disk radius `r`; the box spans `[0, L) x [0, L)` and is periodic in both
 //! directions.
 
+pub mod chords;
+
 use crate::error::{Error, Result};
 
 /// An immobile disk intruder.

@@ -1,1 +1,2 @@
 //! Numerical building blocks: small dense solves, quadrature wrappers, root finding.
+pub mod quadrature;
