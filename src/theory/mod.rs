@@ -2,6 +2,14 @@
 //! Knows nothing of the MD engine.
 
 pub mod casimir;
+pub mod equation_of_state;
+pub mod fluid;
+pub mod hydrodynamics;
 pub mod options;
+pub mod transport;
 
+pub use fluid::{
+    critical_packing_fraction, DrivenFluid, StateTable, StructureFactors, TransportScaling,
+};
 pub use options::{KDependence, MeanFreePath, ModelOptions, Normalisation, TransportModel};
+pub use transport::{ElasticEnskog, Transport, TransportCoefficients};
