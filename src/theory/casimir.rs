@@ -6,15 +6,19 @@
 //!   point, model and box side ([`pressure`]).
 //! * [`PressureTable::forces`]: the Cartesian force on every intruder ([`forces`]); [`pair_force`] the scalar pair
 //!   force `F_AB` of SSW12 (`F_AB > 0` is repulsion).
+//! * [`sign_change_packing_fraction`]: `phi_c` of a pair ([`transition`]).
 //! * [`nonadditivity()`]: the force on a target against the sum of its pair forces, sweeps and chains.
 //!
 //! Units: forces in T_0/r, pressures in T_0/r^2, lengths in r.
 
 pub mod forces;
+pub mod model;
 pub mod nonadditivity;
 pub mod pressure;
+pub mod transition;
 
 pub use forces::{pair_force, IntruderForce};
+pub use model::ModelIntegrand;
 pub use nonadditivity::{
     chain, chain_forces, nonadditivity, sub_configuration, sweep_position, ChainPoint,
     Nonadditivity, PairContribution,
@@ -22,3 +26,4 @@ pub use nonadditivity::{
 pub use pressure::{
     PowerLawIntegrand, PressureTable, RadialIntegrand, TableSettings, TABLE_TOLERANCE,
 };
+pub use transition::{pair_force_at, sign_change_packing_fraction};
