@@ -682,3 +682,32 @@ fn cli_warns_in_the_depletion_regime() {
         .unwrap()
         .contains("# warning: intruders A and B"));
 }
+
+/// The surface quadrature (48 nodes on an undivided surface, fewer on shorter segments) against 256 nodes.
+const SURFACE_QUADRATURE: f64 = 1e-8;
+
+#[test]
+fn surface_quadrature_is_converged() {
+    let point = StatePoint::new(0.3, 0.8).unwrap();
+    let fluid = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
+    let many = TableSettings {
+        surface_nodes: 256,
+        ..Default::default()
+    };
+    let fine = PressureTable::with_settings(&fluid, 200.0, many).unwrap();
+    let default = PressureTable::new(&fluid, 200.0).unwrap();
+    let c = scattered();
+    let (f_fine, f_default) = (fine.forces(&c).unwrap(), default.forces(&c).unwrap());
+    let scale = f_fine.iter().map(|f| f.magnitude()).fold(0.0, f64::max);
+    for (a, b) in f_default.iter().zip(&f_fine) {
+        for axis in 0..2 {
+            assert!(
+                (a.force[axis] - b.force[axis]).abs() < SURFACE_QUADRATURE * scale,
+                "{a:?} {b:?}"
+            );
+        }
+    }
+    let ratio =
+        pair_force(&default, &reference()).unwrap() / pair_force(&fine, &reference()).unwrap();
+    assert!((ratio - 1.0).abs() < SURFACE_QUADRATURE, "{ratio}");
+}

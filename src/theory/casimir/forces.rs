@@ -12,14 +12,15 @@
 //! The offset range `(-R, R)` is split at the [`breakpoints`](crate::geometry::chords::breakpoints) where the set
 //! of obstacles changes; on each segment `[a, b]` the substitution `s = c + h sin theta` (`c = (a+b)/2`,
 //! `h = (b-a)/2`) turns the square-root behaviour of the chords at both ends into a smooth function of `theta`,
-//! integrated by Gauss-Legendre with [`TableSettings::surface_nodes`](super::TableSettings) nodes.
+//! integrated by Gauss-Legendre with [`TableSettings::surface_nodes`](super::TableSettings) nodes on an undivided
+//! surface (48 by default) and proportionally fewer (at least 12) on shorter segments; a segment with no obstacle
+//! (both chords run to the own image) contributes exactly zero and is skipped. Measured against 256 nodes:
+//! relative error below 1e-8 for the reference pair and for a scattered four-intruder configuration (tested).
 
 use super::PressureTable;
 use crate::error::{Error, Result};
-use crate::geometry::chords::{breakpoints, chords, Axis};
+use crate::geometry::chords::{breakpoints, Axis};
 use crate::geometry::{minimum_image, Configuration};
-use crate::math::quadrature::GaussLegendre;
-use std::f64::consts::FRAC_PI_2;
 
 /// The force on one intruder (Cartesian components along `+x` and `+y`, in T_0/r).
 #[derive(Debug, Clone, PartialEq)]
@@ -52,7 +53,6 @@ impl PressureTable {
     /// A configuration whose box side differs from the table's (`p_f` depends on `L` through `k_L = 2 pi/L`).
     pub fn forces(&self, configuration: &Configuration) -> Result<Vec<IntruderForce>> {
         self.check_box(configuration)?;
-        let rule = GaussLegendre::cached(self.settings().surface_nodes)?;
         Ok((0..configuration.intruders().len())
             .map(|i| {
                 let intruder = &configuration.intruders()[i];
@@ -61,8 +61,8 @@ impl PressureTable {
                     center: intruder.center,
                     radius: intruder.radius,
                     force: [
-                        self.axis_force(configuration, i, Axis::X, &rule),
-                        self.axis_force(configuration, i, Axis::Y, &rule),
+                        self.axis_force(configuration, i, Axis::X),
+                        self.axis_force(configuration, i, Axis::Y),
                     ],
                 }
             })
@@ -82,10 +82,9 @@ impl PressureTable {
                 format!("0 <= index < {}", configuration.intruders().len()),
             ));
         }
-        let rule = GaussLegendre::cached(self.settings().surface_nodes)?;
         Ok([
-            self.axis_force(configuration, index, Axis::X, &rule),
-            self.axis_force(configuration, index, Axis::Y, &rule),
+            self.axis_force(configuration, index, Axis::X),
+            self.axis_force(configuration, index, Axis::Y),
         ])
     }
 
@@ -104,30 +103,62 @@ impl PressureTable {
     }
 
     /// `int ds [p_f(D_backward) - p_f(D_forward)]` over the intruder's projection, split at breakpoints.
-    fn axis_force(
-        &self,
-        configuration: &Configuration,
-        index: usize,
-        axis: Axis,
-        rule: &GaussLegendre,
-    ) -> f64 {
-        let radius = configuration.intruders()[index].radius;
+    ///
+    /// Within a segment the set of obstacles cutting the line is fixed, so they are collected once per segment
+    /// and the chords follow from constant centre separations (the same rule as
+    /// [`chords`](crate::geometry::chords::chords), which the tests compare against).
+    fn axis_force(&self, configuration: &Configuration, index: usize, axis: Axis) -> f64 {
+        let intruders = configuration.intruders();
+        let me = &intruders[index];
+        let radius = me.radius;
+        let box_side = configuration.box_side();
+        let (along, across) = (axis.along(), axis.across());
         let mut edges = Vec::with_capacity(4);
         edges.push(-radius);
         edges.extend(breakpoints(configuration, index, axis));
         edges.push(radius);
+        // (transverse centre offset t_j, R_j^2, separation ahead Delta_j in [0, L)) of the obstacles of a segment.
+        let mut obstacles: Vec<(f64, f64, f64)> = Vec::with_capacity(intruders.len());
         let mut total = 0.0;
         for segment in edges.windows(2) {
             let centre = 0.5 * (segment[0] + segment[1]);
             let half = 0.5 * (segment[1] - segment[0]);
-            for (theta, w) in rule.scaled(-FRAC_PI_2, FRAC_PI_2) {
-                let offset = centre + half * theta.sin();
-                // Offsets strictly inside (-R, R) for Gauss nodes; a miss contributes nothing.
-                if let Some(pair) = chords(configuration, index, axis, offset) {
-                    let delta = self.pressure(pair.backward) - self.pressure(pair.forward);
-                    total += w * half * theta.cos() * delta;
+            obstacles.clear();
+            for (j, other) in intruders.iter().enumerate() {
+                if j == index {
+                    continue;
+                }
+                let offset = minimum_image(other.center[across] - me.center[across], box_side);
+                if (centre - offset).abs() < other.radius {
+                    let ahead = (other.center[along] - me.center[along]).rem_euclid(box_side);
+                    obstacles.push((offset, other.radius * other.radius, ahead));
                 }
             }
+            if obstacles.is_empty() {
+                // Both chords run to the own image: equal at every node, so the segment adds exactly zero.
+                continue;
+            }
+            let needed = self.settings().surface_nodes as f64 * half / radius;
+            let rule = self
+                .surface_rules
+                .iter()
+                .find(|r| r.len() as f64 >= needed)
+                .unwrap_or(&self.surface_rules[3]);
+            let mut sum = 0.0;
+            for &(sine, weight) in rule {
+                let s = centre + half * sine;
+                let own = (radius * radius - s * s).max(0.0).sqrt();
+                let mut forward = box_side - 2.0 * own;
+                let mut backward = forward;
+                for &(offset, radius_squared, ahead) in &obstacles {
+                    let d = s - offset;
+                    let other = (radius_squared - d * d).max(0.0).sqrt();
+                    forward = forward.min(ahead - other - own);
+                    backward = backward.min(box_side - ahead - other - own);
+                }
+                sum += weight * (self.pressure(backward) - self.pressure(forward));
+            }
+            total += half * sum;
         }
         total
     }
@@ -172,10 +203,12 @@ pub(crate) fn separation(configuration: &Configuration, from: usize, to: usize) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::chords::chords;
     use crate::geometry::Intruder;
+    use crate::math::quadrature::GaussLegendre;
     use crate::theory::casimir::{PowerLawIntegrand, TableSettings, TABLE_TOLERANCE};
     use crate::theory::Normalisation;
-    use std::f64::consts::PI;
+    use std::f64::consts::{FRAC_PI_2, PI};
 
     /// theory.md 6.4 gives I_geo to 5 significant digits: half a unit of the last digit.
     const GEOMETRY_DIGITS: f64 = 0.0005;
@@ -280,6 +313,56 @@ mod tests {
         let f = t.forces(&along_y).unwrap();
         assert!(f[0].force[0].abs() < 1e-12 && f[0].force[1] < 0.0);
         assert!((f[0].angle_degrees() + 90.0).abs() < 1e-9);
+    }
+
+    /// The force integral with the pure chord function of the geometry module, as a slow reference.
+    fn reference_axis_force(t: &PressureTable, c: &Configuration, index: usize, axis: Axis) -> f64 {
+        let radius = c.intruders()[index].radius;
+        let mut edges = vec![-radius];
+        edges.extend(breakpoints(c, index, axis));
+        edges.push(radius);
+        let mut total = 0.0;
+        for seg in edges.windows(2) {
+            let (centre, half) = (0.5 * (seg[0] + seg[1]), 0.5 * (seg[1] - seg[0]));
+            let needed = t.settings().surface_nodes as f64 * half / radius;
+            let order = t
+                .surface_rules
+                .iter()
+                .map(|r| r.len())
+                .find(|&n| n as f64 >= needed)
+                .unwrap();
+            let rule = GaussLegendre::new(order).unwrap();
+            for (theta, w) in rule.scaled(-FRAC_PI_2, FRAC_PI_2) {
+                let p = chords(c, index, axis, centre + half * theta.sin()).unwrap();
+                total += w * half * theta.cos() * (t.pressure(p.backward) - t.pressure(p.forward));
+            }
+        }
+        total
+    }
+
+    #[test]
+    fn fast_segment_path_matches_the_chord_function() {
+        let t = table();
+        let c = Configuration::new(
+            200.0,
+            vec![
+                Intruder::new("A", 60.0, 90.0, 10.0),
+                Intruder::new("B", 95.0, 104.0, 10.0),
+                Intruder::new("C", 72.0, 131.0, 8.0),
+                Intruder::new("D", 180.0, 10.0, 12.0),
+                Intruder::new("E", 5.0, 195.0, 9.0),
+            ],
+            1.0,
+        )
+        .unwrap();
+        let forces = t.forces(&c).unwrap();
+        for (i, f) in forces.iter().enumerate() {
+            for axis in [Axis::X, Axis::Y] {
+                let slow = reference_axis_force(&t, &c, i, axis);
+                let fast = f.force[axis.along()];
+                assert!((slow - fast).abs() < 1e-13, "{i} {axis:?}: {slow} {fast}");
+            }
+        }
     }
 
     #[test]

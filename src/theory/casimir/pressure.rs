@@ -34,6 +34,9 @@ use std::f64::consts::PI;
 /// refinement in the tests (doubling every node count changes the results by less than this).
 pub const TABLE_TOLERANCE: f64 = 1e-6;
 
+/// Fewest Gauss-Legendre nodes on one smooth segment of an intruder's surface.
+pub const MIN_SEGMENT_NODES: usize = 12;
+
 /// An isotropic integrand `g(|k|)` of the pressure fluctuation (dimension: temperature, i.e. energy; section 5.2).
 ///
 /// Implemented for any `Fn(f64) -> f64 + Sync` closure, for [`PowerLawIntegrand`] and for the driven-fluid
@@ -74,8 +77,9 @@ pub struct TableSettings {
     pub nodes_per_interval: usize,
     /// Gauss-Legendre nodes of the inner `k_y` integral (one panel in `ln k_y`).
     pub transverse_nodes: usize,
-    /// Gauss-Legendre nodes in the angle `theta` (`s = c + h sin theta`) per smooth segment of an intruder's
-    /// surface, in the force integral.
+    /// Gauss-Legendre nodes in the angle `theta` (`s = c + h sin theta`) on the whole surface of an intruder when
+    /// no breakpoint splits it; a segment covering a fraction `f` of the diameter gets the smallest of
+    /// `surface_nodes / 4`, `/ 3`, `/ 2`, `/ 1` (at least [`MIN_SEGMENT_NODES`]) that is `>= f surface_nodes`.
     pub surface_nodes: usize,
 }
 
@@ -119,6 +123,9 @@ pub struct PressureTable {
     values: Vec<f64>,
     /// `dP/du` at `u_i`.
     slopes: Vec<f64>,
+    /// Surface rules in `theta` on `[-pi/2, pi/2]`, `(sin theta, w cos theta)` per node, of increasing order
+    /// (see the forces module): `surface_nodes / 4`, `/ 3`, `/ 2` and `/ 1`, at least [`MIN_SEGMENT_NODES`] each.
+    pub(super) surface_rules: Vec<Vec<(f64, f64)>>,
 }
 
 impl PressureTable {
@@ -207,7 +214,23 @@ impl PressureTable {
             Normalisation::Physical => 1.0 / (PI * PI),
             Normalisation::Literal => 1.0,
         };
+        let mut surface_rules = Vec::with_capacity(4);
+        for order in [
+            settings.surface_nodes.div_ceil(4),
+            settings.surface_nodes.div_ceil(3),
+            settings.surface_nodes.div_ceil(2),
+            settings.surface_nodes,
+        ] {
+            let order = order.max(MIN_SEGMENT_NODES.min(settings.surface_nodes));
+            surface_rules.push(
+                GaussLegendre::cached(order)?
+                    .scaled(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2)
+                    .map(|(theta, w)| (theta.sin(), w * theta.cos()))
+                    .collect(),
+            );
+        }
         Ok(PressureTable {
+            surface_rules,
             box_side,
             cutoff_length,
             normalisation,
