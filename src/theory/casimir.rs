@@ -10,6 +10,33 @@
 //! * [`nonadditivity()`]: the force on a target against the sum of its pair forces, sweeps and chains.
 //!
 //! Units: forces in T_0/r, pressures in T_0/r^2, lengths in r.
+//!
+//! # Sign conventions
+//! [`IntruderForce::force`] holds the Cartesian components of the force **on** the intruder along `+x` and `+y`.
+//! The scalar pair force `F_AB = -(f_A . e_AB)` (`e_AB` the unit vector from A to B) follows SSW12: `F_AB > 0` is
+//! repulsion, `F_AB < 0` attraction.
+//!
+//! # Example: the reference pair of SSW12
+//! ```
+//! use grancasimir::theory::casimir::{pair_force, PressureTable};
+//! use grancasimir::theory::{DrivenFluid, ModelOptions};
+//! use grancasimir::{Configuration, Intruder, StatePoint};
+//!
+//! # fn main() -> grancasimir::Result<()> {
+//! let point = StatePoint::new(0.66, 0.8)?; // phi, alpha; T_0 = 1
+//! let fluid = DrivenFluid::new(&point, &ModelOptions::default())?;
+//! let config = Configuration::new(
+//!     200.0, // box side L
+//!     vec![Intruder::new("A", 85.0, 100.0, 10.0), Intruder::new("B", 115.0, 100.0, 10.0)],
+//!     point.disk_radius(),
+//! )?;
+//! let table = PressureTable::new(&fluid, config.box_side())?; // p_f(D), once per state point and L
+//! let forces = table.forces(&config)?;
+//! assert!((forces[0].force[0] - 0.0385).abs() < 1e-4); // A is pulled towards B (+x) ...
+//! assert!((pair_force(&table, &config)? + 0.0385).abs() < 1e-4); // ... so F_AB < 0: attraction
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod forces;
 pub mod model;
