@@ -433,20 +433,31 @@ fn chains_against_their_pairwise_sums() {
 }
 
 #[test]
-fn table_refinement_changes_the_reference_force_by_less_than_its_tolerance() {
-    let point = StatePoint::new(0.66, 0.8).unwrap();
-    let fluid = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
-    let coarse = PressureTable::new(&fluid, 200.0).unwrap();
-    let fine =
-        PressureTable::with_settings(&fluid, 200.0, TableSettings::default().refined()).unwrap();
-    let (a, b) = (
-        pair_force(&coarse, &reference()).unwrap(),
-        pair_force(&fine, &reference()).unwrap(),
-    );
-    assert!(
-        (a / b - 1.0).abs() < grancasimir::theory::casimir::TABLE_TOLERANCE,
-        "{a} {b}"
-    );
+fn table_refinement_changes_the_force_by_less_than_its_tolerance() {
+    // Reference pair at phi = 0.66 and 0.24, the dilute phi = 0.10 (r* = l* = 4.70) and the largest box, L = 800.
+    for (phi, box_side, model) in [
+        (0.66, 200.0, KDependence::Full),
+        (0.24, 200.0, KDependence::Full),
+        (0.10, 200.0, KDependence::Full),
+        (0.24, 800.0, KDependence::Full),
+        (0.66, 200.0, KDependence::SmallK),
+    ] {
+        let point = StatePoint::new(phi, 0.8).unwrap();
+        let fluid = DrivenFluid::new(&point, &options(model)).unwrap();
+        let config = Configuration::reference_pair(box_side, 10.0, 30.0).unwrap();
+        let coarse = PressureTable::new(&fluid, box_side).unwrap();
+        let fine =
+            PressureTable::with_settings(&fluid, box_side, TableSettings::default().refined())
+                .unwrap();
+        let (a, b) = (
+            pair_force(&coarse, &config).unwrap(),
+            pair_force(&fine, &config).unwrap(),
+        );
+        assert!(
+            (a / b - 1.0).abs() < grancasimir::theory::casimir::TABLE_TOLERANCE,
+            "phi {phi}, L {box_side}: {a} {b}"
+        );
+    }
 }
 
 #[test]

@@ -40,7 +40,7 @@ impl IntruderForce {
     pub fn magnitude(&self) -> f64 {
         self.force[0].hypot(self.force[1])
     }
-    /// Direction of the force, `atan2(F_y, F_x)` in degrees, in `(-180, 180]` (0 for a zero force).
+    /// Direction of the force, `atan2(F_y, F_x)` in degrees, in `[-180, 180]` (0 for a zero force).
     pub fn angle_degrees(&self) -> f64 {
         self.force[1].atan2(self.force[0]).to_degrees()
     }
