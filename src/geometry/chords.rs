@@ -170,6 +170,34 @@ mod tests {
         assert!(chords(&c, 2, Axis::X, 0.0).is_none());
     }
 
+    proptest::proptest! {
+        /// Any aligned pair, anywhere in the box (wrapping through the boundary), obeys the pair formula.
+        #[test]
+        fn aligned_pairs_obey_the_pair_formula(
+            distance in 22.0f64..178.0,
+            x in 0.0f64..200.0,
+            y in 0.0f64..200.0,
+            fraction in -0.999f64..0.999,
+        ) {
+            let (box_side, radius) = (200.0, 10.0);
+            let c = Configuration::new(
+                box_side,
+                vec![
+                    Intruder::new("A", x, y, radius),
+                    Intruder::new("B", (x + distance).rem_euclid(box_side), y, radius),
+                ],
+                1.0,
+            )
+            .unwrap();
+            let offset = fraction * radius;
+            let a = chords(&c, 0, Axis::X, offset).unwrap();
+            proptest::prop_assert!((a.forward - pair_inner_chord(distance, radius, offset)).abs() < 1e-9);
+            proptest::prop_assert!(
+                (a.backward - pair_outer_chord(box_side, distance, radius, offset)).abs() < 1e-9
+            );
+        }
+    }
+
     #[test]
     fn single_intruder_sees_its_own_image() {
         let c = Configuration::new(100.0, vec![Intruder::new("A", 3.0, 97.0, 5.0)], 1.0).unwrap();

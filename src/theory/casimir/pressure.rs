@@ -20,6 +20,10 @@
 //!   a plain doubling of node counts: [`TableSettings::refined`]. The unit tests check that doubling every count
 //!   changes `p_f` and the forces by less than [`TABLE_TOLERANCE`].
 //!
+//! * `g` is evaluated directly (the closed forms cost a few dozen flops): the default table needs
+//!   `48 x 7 x 80 = 26 880` evaluations and takes about 1.2 ms for the full `g_ex` (criterion median,
+//!   `cargo bench --bench forces`), so a pre-tabulated `g` grid would add interpolation error and save nothing.
+//!
 //! # Behaviour
 //! * `D <= r*`: no mode fits in the chord, `p_f = 0` (the integral's range would be empty or reversed).
 //! * `D >= L`: clamped to `D = L` (a chord of a validated configuration is always shorter than `L`).
