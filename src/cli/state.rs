@@ -22,7 +22,7 @@ pub struct FluidFlags {
     /// Small-disk radius r [default 1].
     #[arg(long)]
     pub radius: Option<f64>,
-    /// TOML configuration file (keys phi, alpha, radius, xi, temperature, k, k_min, k_max, points, [model]).
+    /// TOML configuration file (keys phi, alpha, radius, xi, temperature, k, k_min, k_max, points and a `[model]` table).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Include the kick noise in the temperature equation (docs/theory.md section 4.2; default off).
