@@ -110,11 +110,16 @@ pub fn format_table(fluid: &DrivenFluid) -> String {
         "# grancasimir {}: homogeneous driven state (docs/theory.md sections 2-5)\n",
         env!("CARGO_PKG_VERSION")
     ));
+    let driving = match p.driving() {
+        crate::state_point::Driving::Strength(xi) => {
+            format!("T_0 = {} from xi = {xi}", t.temperature)
+        }
+        crate::state_point::Driving::Temperature(t0) => format!("T_0 = {t0} given"),
+    };
     out.push_str(&format!(
-        "# units: r = {} (length), m = {} (mass), energies in the temperature unit (T_0 = {} given)\n",
+        "# units: r = {} (length), m = {} (mass), energies in the temperature unit; {driving}\n",
         p.disk_radius(),
         p.disk_mass(),
-        t.temperature
     ));
     out.push_str(&format!("# model: {}\n", fluid.options().describe()));
     let mfp_symbol = match fluid.options().mean_free_path {

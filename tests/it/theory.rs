@@ -298,6 +298,7 @@ fn closed_forms_match_lyapunov_solver() {
             }
         }
     }
+    eprintln!("closed forms vs Lyapunov: worst relative difference {worst:.3e}");
     assert!(worst < SOLVER_AGREEMENT);
 }
 
