@@ -106,6 +106,34 @@ fn output_path(out: &Path, phi: f64, several: bool) -> PathBuf {
     out.with_file_name(name)
 }
 
+/// Up to this many wavenumbers, the header also lists the normalised values (as `#` lines, so the CSV stays
+/// raw), for reading at a glance.
+const NORMALISED_ROWS_MAX: usize = 20;
+
+/// `#` lines with the normalised curves S_nn/n, S_nT/T, S_TT n/T^2, S_par/T, S_perp/T, g/T, g_ex/T of `rows`
+/// (laid out as [`COLUMNS`]).
+fn normalised_lines(fluid: &DrivenFluid, rows: &[Vec<f64>]) -> Vec<String> {
+    let n = fluid.state_point().number_density();
+    let t = fluid.temperature();
+    let mut lines = vec![
+        "normalised: k, s_nn/n, s_nt/T, s_tt n/T^2, s_par/T, s_perp/T, g/T, g_ex/T".to_string(),
+    ];
+    for r in rows {
+        lines.push(format!(
+            "normalised: {}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6e}",
+            r[0],
+            r[1] / n,
+            r[2] / t,
+            r[3] * n / (t * t),
+            r[4] / t,
+            r[5] / t,
+            r[6] / t,
+            r[7] / t
+        ));
+    }
+    lines
+}
+
 /// Run `grancasimir structure`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let config = args.fluid.load_config()?;
@@ -154,6 +182,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ];
         header.extend(warnings.iter().map(|w| format!("warning: {w}")));
         let rows: Vec<Vec<f64>> = ks.iter().map(|&k| row(fluid, k)).collect();
+        if rows.len() <= NORMALISED_ROWS_MAX {
+            header.extend(normalised_lines(fluid, &rows));
+        }
         let out = args
             .out
             .as_deref()

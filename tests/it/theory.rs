@@ -504,6 +504,13 @@ mod cli {
     }
 
     #[test]
+    fn structure_prints_normalised_values_for_short_lists() {
+        let out = run_cli(&["structure", "--phi", "0.66", "--alpha", "0.8", "--k", "0.1"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains("# normalised: 0.1, 0.088737,"), "{text}");
+    }
+
+    #[test]
     fn config_file_gives_the_same_state_and_flags_override() {
         let path = temp_file(
             "state.toml",
