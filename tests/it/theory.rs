@@ -298,6 +298,7 @@ fn closed_forms_match_lyapunov_solver() {
             }
         }
     }
+    eprintln!("closed forms vs Lyapunov: worst relative difference {worst:.3e}");
     assert!(worst < SOLVER_AGREEMENT);
 }
 
@@ -500,6 +501,13 @@ mod cli {
             "s_nt/T = {}",
             row["s_nt"]
         );
+    }
+
+    #[test]
+    fn structure_prints_normalised_values_for_short_lists() {
+        let out = run_cli(&["structure", "--phi", "0.66", "--alpha", "0.8", "--k", "0.1"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains("# normalised: 0.1, 0.088737,"), "{text}");
     }
 
     #[test]
