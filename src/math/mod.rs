@@ -2,4 +2,5 @@
 
 pub mod grid;
 pub mod lyapunov;
+pub mod quadrature;
 pub mod roots;
