@@ -5,4 +5,5 @@ pub mod fixed_points;
 pub mod grid;
 pub mod lyapunov;
 pub mod ode;
+pub mod quadrature;
 pub mod roots;
