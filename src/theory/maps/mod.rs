@@ -2,4 +2,5 @@
 //! test intruder (SSW12 Figs. 4-5).
 
 pub mod field;
+pub mod models;
 pub mod phase;
