@@ -5,6 +5,7 @@ pub mod casimir;
 pub mod equation_of_state;
 pub mod fluid;
 pub mod hydrodynamics;
+pub mod maps;
 pub mod options;
 pub mod transport;
 
