@@ -1,10 +1,991 @@
-//! The `reproduce` command (not yet implemented).
+//! The `reproduce` command, the main job: regenerate every theory figure and table of SSW12 (Figs. 1b, 2a-c, 3,
+//! 4a-e, 5 and the theory rows of Table 1) as PNG figures and CSV data, and print a summary that sets our values
+//! beside the paper's statements (also written to `summary.md`).
+//!
+//! Layout: figures in `figures/` and data in `data/reproduce/` by default; with `--out DIR`, in `DIR/figures` and
+//! `DIR/data`. `--quick` uses coarse sweeps (seconds; for tests and a first look).
+
+use crate::cli::force::write_csv;
+use crate::io::csv_out::write_table;
+use crate::plot::lines::{render, LegendPosition, Panel, Series};
+use crate::theory::casimir::{sign_change_packing_fraction, ChainPoint};
+use crate::theory::maps::curves::{
+    chain_curve, figure_1b_curves, force_against_box_side, force_against_distance,
+    force_against_temperature, linear_points, square_configuration, test_point_forces,
+    triple_comparison, LabelledCurve, TestPointForce,
+};
+use crate::theory::maps::models::ReferencePairModel;
+use crate::theory::{KDependence, ModelOptions};
+use crate::Configuration;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Arguments of `grancasimir reproduce`.
-#[derive(Debug, clap::Args)]
-pub struct Args {}
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct Args {
+    /// Output folder: figures in DIR/figures, CSV and summary.md in DIR/data [default: figures/ and
+    /// data/reproduce/ in the current folder].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Coarse sweeps and grids (a few seconds; for tests and a first look).
+    #[arg(long)]
+    pub quick: bool,
+}
+
+/// Where the outputs go.
+#[derive(Debug, Clone)]
+pub struct Layout {
+    /// Folder of the PNG figures.
+    pub figures: PathBuf,
+    /// Folder of the CSV files and summary.md.
+    pub data: PathBuf,
+}
+
+impl Layout {
+    /// The layout for `--out`.
+    pub fn new(out: Option<&Path>) -> Self {
+        match out {
+            Some(dir) => Layout {
+                figures: dir.join("figures"),
+                data: dir.join("data"),
+            },
+            None => Layout {
+                figures: PathBuf::from("figures"),
+                data: PathBuf::from("data").join("reproduce"),
+            },
+        }
+    }
+}
+
+/// Sweep sizes (full run and `--quick`).
+#[derive(Debug, Clone, Copy)]
+pub struct Resolution {
+    /// Points of F against phi (Fig. 1b).
+    pub packing_fractions: usize,
+    /// Points of F against D_AB (Fig. 2a).
+    pub distances: usize,
+    /// Points of F against T_0 (Fig. 2b).
+    pub temperatures: usize,
+    /// Box sides of Fig. 2c.
+    pub box_sides: &'static [f64],
+    /// Positions of C in Fig. 3c.
+    pub ac_distances: usize,
+    /// Longest chain of Fig. 4e.
+    pub max_chain: usize,
+    /// Phase-slice grid (nodes along x, along y) for Fig. 4b-d.
+    pub phase_grid: (usize, usize),
+    /// Force-field grid (nodes per side) for Fig. 5.
+    pub field_grid: usize,
+}
+
+impl Resolution {
+    /// The default (full) or `--quick` resolution.
+    pub fn new(quick: bool) -> Self {
+        if quick {
+            Resolution {
+                packing_fractions: 9,
+                distances: 5,
+                temperatures: 3,
+                box_sides: &[100.0, 200.0, 400.0],
+                ac_distances: 4,
+                max_chain: 4,
+                phase_grid: (8, 6),
+                field_grid: 12,
+            }
+        } else {
+            Resolution {
+                packing_fractions: 61,
+                distances: 31,
+                temperatures: 9,
+                box_sides: &[100.0, 150.0, 200.0, 300.0, 400.0, 500.0, 600.0, 800.0],
+                ac_distances: 23,
+                max_chain: 8,
+                phase_grid: (60, 40),
+                field_grid: 80,
+            }
+        }
+    }
+}
+
+/// One line of the summary: a statement of SSW12, what the paper gives, and what we get.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryRow {
+    /// The statement (figure or table and the property).
+    pub statement: String,
+    /// SSW12's value or claim.
+    pub paper: String,
+    /// Our value.
+    pub ours: String,
+}
+
+fn row(statement: &str, paper: &str, ours: String) -> SummaryRow {
+    SummaryRow {
+        statement: statement.to_string(),
+        paper: paper.to_string(),
+        ours,
+    }
+}
+
+/// Everything `reproduce` produced.
+#[derive(Debug, Clone, Default)]
+pub struct ReproduceOutput {
+    /// Summary rows, in figure order.
+    pub summary: Vec<SummaryRow>,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// Parts not produced, with the reason.
+    pub missing: Vec<String>,
+}
+
+/// Progress on a terminal only (stderr), silent otherwise.
+struct Progress {
+    bar: ProgressBar,
+}
+
+impl Progress {
+    fn new(steps: u64) -> Self {
+        let bar = if std::io::stderr().is_terminal() {
+            let bar = ProgressBar::new(steps);
+            if let Ok(style) =
+                ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {pos}/{len} {msg}")
+            {
+                bar.set_style(style);
+            }
+            bar
+        } else {
+            ProgressBar::hidden()
+        };
+        Progress { bar }
+    }
+    fn start(&self, what: &str) {
+        self.bar.set_message(what.to_string());
+    }
+    fn done(&self) {
+        self.bar.inc(1);
+    }
+}
+
+/// Force unit of SSW12's Figs. 3-5 and Table 1.
+const CENTI: f64 = 100.0;
 
 /// Run `grancasimir reproduce`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`grancasimir reproduce` is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let output = execute(&args)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let text = summary_markdown(&output, elapsed, args.quick);
+    let layout = Layout::new(args.out.as_deref());
+    let summary_path = layout.data.join("summary.md");
+    std::fs::write(&summary_path, &text).map_err(|e| crate::Error::io(&summary_path, e))?;
+    print!("{text}");
+    println!(
+        "wrote {} files under {} and {} (and {})",
+        output.files.len(),
+        layout.figures.display(),
+        layout.data.display(),
+        summary_path.display()
+    );
+    Ok(())
+}
+
+/// Compute every figure and table, write them, and return the summary (without printing).
+///
+/// # Errors
+/// A failed computation or an unwritable output folder.
+pub fn execute(args: &Args) -> anyhow::Result<ReproduceOutput> {
+    let layout = Layout::new(args.out.as_deref());
+    for dir in [&layout.figures, &layout.data] {
+        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+    }
+    let resolution = Resolution::new(args.quick);
+    let mut out = ReproduceOutput::default();
+    let progress = Progress::new(9);
+    type Step = fn(&Layout, &Resolution, &mut ReproduceOutput) -> anyhow::Result<()>;
+    let steps: [(&str, Step); 9] = [
+        ("Fig. 1b: F against phi", figure_1b),
+        ("phi_c of the reference pair and variants", transitions),
+        ("Fig. 2: F against D_AB, T_0, L", figure_2),
+        ("Fig. 3: triples", figure_3),
+        ("Fig. 4a-d: phase slices", figure_4_phase),
+        ("Fig. 4e: chains", figure_4e),
+        ("Fig. 5: force fields", figure_5),
+        ("Table 1", table_1),
+        ("done", |_, _, _| Ok(())),
+    ];
+    for (label, step) in steps {
+        progress.start(label);
+        step(&layout, &resolution, &mut out)?;
+        progress.done();
+    }
+    progress.bar.finish_and_clear();
+    Ok(out)
+}
+
+fn header(lines: &[&str]) -> Vec<String> {
+    let mut h: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
+    h.push(format!("model: {}", ModelOptions::default().describe()));
+    h.push("units: lengths in r, temperatures in T_0, forces in T_0/r; F_AB > 0 repulsion".into());
+    h
+}
+
+fn zero_line(x0: f64, x1: f64) -> Series {
+    Series::new("", vec![(x0, 0.0), (x1, 0.0)], 6)
+}
+
+fn value_at(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    points.iter().find(|p| (p.0 - x).abs() < 1e-9).map(|p| p.1)
+}
+
+// ------------------------------------------------------------------------------------------------- Fig. 1b
+
+fn figure_1b(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let mut phis = linear_points(0.10, 0.70, res.packing_fractions);
+    for extra in [0.24, 0.54, 0.66] {
+        if !phis.iter().any(|p| (p - extra).abs() < 1e-9) {
+            phis.push(extra);
+        }
+    }
+    phis.sort_by(f64::total_cmp);
+    let curves = figure_1b_curves(&phis)?;
+    let mut columns = vec!["phi".to_string()];
+    columns.extend(curves.iter().map(|c| csv_name(&c.label)));
+    let rows: Vec<Vec<f64>> = phis
+        .iter()
+        .enumerate()
+        .map(|(i, &phi)| {
+            let mut r = vec![phi];
+            r.extend(curves.iter().map(|c| c.points[i].1));
+            r
+        })
+        .collect();
+    let csv = layout.data.join("fig1b-force-vs-phi.csv");
+    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
+    write_table(
+        Some(&csv),
+        &header(&[
+            "SSW12 Fig. 1b: F_AB against phi; reference pair L = 200, R = 10, D_AB = 30, alpha = 0.8 unless the column says otherwise",
+            "columns: f_<variant> in T_0/r",
+        ]),
+        &cols,
+        &rows,
+    )?;
+    out.files.push(csv);
+    let mut panel = Panel::new(
+        "SSW12 Fig. 1b: pair force against packing fraction (L = 200 r, R = 10 r)",
+        "packing fraction phi",
+        "F_AB / (T_0/r)   (> 0 repulsion)",
+    )
+    .with_legend(LegendPosition::LowerLeft)
+    .with_series(zero_line(0.10, 0.70));
+    for (i, c) in curves.iter().enumerate() {
+        let s = Series::new(c.label.clone(), c.points.clone(), i);
+        panel = panel.with_series(if c.variant { s.dashed() } else { s });
+    }
+    let png = layout.figures.join("fig1b-force-vs-phi.png");
+    render(&png, &[panel], (1100, 700))?;
+    out.files.push(png);
+
+    let reference = &curves[0].points;
+    let f = |phi| value_at(reference, phi).unwrap_or(f64::NAN);
+    let positive_below = reference.iter().filter(|p| p.0 < 0.50).all(|p| p.1 > 0.0);
+    let negative_above = reference.iter().filter(|p| p.0 > 0.56).all(|p| p.1 < 0.0);
+    out.summary.push(row(
+        "Fig. 1b: sign pattern of F_AB (reference pair)",
+        "repulsive below phi_c, attractive above",
+        format!(
+            "{} for phi <= 0.50, {} for phi >= 0.57 (F(0.24) = {:+.4}, F(0.54) = {:+.4})",
+            if positive_below {
+                "repulsive at every phi"
+            } else {
+                "NOT repulsive everywhere"
+            },
+            if negative_above {
+                "attractive at every phi"
+            } else {
+                "NOT attractive everywhere"
+            },
+            f(0.24),
+            f(0.54)
+        ),
+    ));
+    out.summary.push(row(
+        "Fig. 1b / text: F_0 at phi = 0.66 (reference pair)",
+        "-0.023 T_0/r (simulation; Eq. (2) overestimates the magnitude)",
+        format!(
+            "{:+.4} T_0/r (full model), {:+.4} (small-k model)",
+            f(0.66),
+            curve_value(&curves, "small-k", 0.66)
+        ),
+    ));
+    Ok(())
+}
+
+fn curve_value(curves: &[LabelledCurve], label_part: &str, x: f64) -> f64 {
+    curves
+        .iter()
+        .find(|c| c.label.contains(label_part))
+        .and_then(|c| value_at(&c.points, x))
+        .unwrap_or(f64::NAN)
+}
+
+fn csv_name(label: &str) -> String {
+    let lower = label.to_ascii_lowercase();
+    if lower.starts_with("reference") {
+        return "f_reference".into();
+    }
+    let mut name = String::from("f_");
+    for ch in lower.chars() {
+        if ch.is_ascii_alphanumeric() || ch == '.' {
+            name.push(ch);
+        } else if !name.ends_with('_') {
+            name.push('_');
+        }
+    }
+    name.trim_end_matches('_')
+        .replace("_r", "")
+        .replace("__", "_")
+}
+
+// ------------------------------------------------------------------------------------------------- phi_c
+
+fn transitions(
+    _layout: &Layout,
+    _res: &Resolution,
+    out: &mut ReproduceOutput,
+) -> anyhow::Result<()> {
+    let (lower, upper, tolerance) = (0.30, 0.70, 1e-4);
+    let phi_c = |distance: f64, alpha: f64, options: ModelOptions| -> String {
+        Configuration::reference_pair(200.0, 10.0, distance)
+            .and_then(|c| {
+                sign_change_packing_fraction(&c, alpha, &options, lower, upper, tolerance)
+            })
+            .map_or_else(
+                |_| format!("none in [{lower}, {upper}]"),
+                |v| format!("{v:.4}"),
+            )
+    };
+    let full = ModelOptions::default();
+    let small_k = ModelOptions {
+        k_dependence: KDependence::SmallK,
+        ..full
+    };
+    let kick = ModelOptions {
+        kick_temperature_noise: true,
+        ..full
+    };
+    out.summary.push(row(
+        "phi_c of the reference pair (D_AB = 30, alpha = 0.8)",
+        "~0.57 (simulation)",
+        format!(
+            "{} (full g_ex, default), {} (small-k G2/k^2), {} (full with kick-T noise)",
+            phi_c(30.0, 0.8, full),
+            phi_c(30.0, 0.8, small_k),
+            phi_c(30.0, 0.8, kick)
+        ),
+    ));
+    out.summary.push(row(
+        "phi_c moves with D_AB and alpha (theory)",
+        "yes (Fig. 4; no numbers given)",
+        format!(
+            "D_AB = 40: {}, 50: {}; alpha = 0.7: {}, 0.9: {} (full model; the small-k model has phi_c = 0.5707 for all)",
+            phi_c(40.0, 0.8, full),
+            phi_c(50.0, 0.8, full),
+            phi_c(30.0, 0.7, full),
+            phi_c(30.0, 0.9, full)
+        ),
+    ));
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------------------------- Fig. 2
+
+fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let model = ReferencePairModel::reference(ModelOptions::default());
+    let (phi, alpha) = (0.24, 0.8);
+    let distances = linear_points(25.0, 100.0, res.distances);
+    let by_distance = force_against_distance(&model, phi, alpha, &distances)?;
+    let temperatures = linear_points(0.25, 2.0, res.temperatures.max(2));
+    let by_temperature = force_against_temperature(&model, phi, alpha, 30.0, &temperatures)?;
+    let fit = force_against_box_side(&model, phi, alpha, 30.0, res.box_sides)?;
+
+    let base = header(&["SSW12 Fig. 2: reference pair (R = 10, alpha = 0.8) at phi = 0.24"]);
+    let mut h = base.clone();
+    h.push("Fig. 2a: L = 200, D_AB varied".into());
+    let csv_a = layout.data.join("fig2a-force-vs-distance.csv");
+    write_table(Some(&csv_a), &h, &["d", "f"], &pairs_rows(&by_distance))?;
+    let mut h = base.clone();
+    h.push("Fig. 2b: L = 200, D_AB = 30, T_0 varied (units of the reference T_0); f_linear = F(T_0 = 1) T_0".into());
+    let f1 = force_against_temperature(&model, phi, alpha, 30.0, &[1.0])?[0].1;
+    let csv_b = layout.data.join("fig2b-force-vs-temperature.csv");
+    let rows_b: Vec<Vec<f64>> = by_temperature
+        .iter()
+        .map(|&(t, f)| vec![t, f, f1 * t])
+        .collect();
+    write_table(Some(&csv_b), &h, &["t", "f", "f_linear"], &rows_b)?;
+    let mut h = base;
+    h.push(format!(
+        "Fig. 2c: D_AB = 30, L varied; fit h(L) = a ln L + b with a = {}, b = {}, rms residual {}",
+        fit.slope, fit.intercept, fit.rms_residual
+    ));
+    let csv_c = layout.data.join("fig2c-force-vs-box-side.csv");
+    let rows_c: Vec<Vec<f64>> = fit
+        .points
+        .iter()
+        .map(|&(l, f)| vec![l, f, fit.value(l), f - fit.value(l)])
+        .collect();
+    write_table(Some(&csv_c), &h, &["l", "f", "h", "residual"], &rows_c)?;
+    out.files.extend([csv_a, csv_b, csv_c]);
+
+    let (l_min, l_max) = (res.box_sides[0], res.box_sides[res.box_sides.len() - 1]);
+    let fit_line: Vec<(f64, f64)> = linear_points(l_min, l_max, 50)
+        .into_iter()
+        .map(|l| (l, fit.value(l)))
+        .collect();
+    let panels = [
+        Panel::new(
+            "(a) F_AB against D_AB (L = 200 r)",
+            "centre distance D_AB / r",
+            "F_AB / (T_0/r)",
+        )
+        .with_series(zero_line(25.0, 100.0))
+        .with_series(Series::new("Eq. (2), full model", by_distance.clone(), 0)),
+        Panel::new(
+            "(b) F_AB against T_0 (D_AB = 30 r)",
+            "temperature T_0 / T_0,ref",
+            "F_AB / (T_0,ref/r)",
+        )
+        .with_legend(LegendPosition::UpperLeft)
+        .with_series(Series::new("Eq. (2)", by_temperature.clone(), 0))
+        .with_series(
+            Series::new(
+                "linear F(1) T_0",
+                rows_b.iter().map(|r| (r[0], r[2])).collect(),
+                1,
+            )
+            .dashed(),
+        ),
+        Panel::new(
+            "(c) F_AB against L (D_AB = 30 r)",
+            "box side L / r",
+            "F_AB / (T_0/r)",
+        )
+        .with_legend(LegendPosition::LowerRight)
+        .with_series(Series::new("Eq. (2)", fit.points.clone(), 0))
+        .with_series(
+            Series::new(
+                format!("h(L) = {:.4} ln L {:+.4}", fit.slope, fit.intercept),
+                fit_line,
+                1,
+            )
+            .dashed(),
+        ),
+        Panel::new(
+            "(c, inset) deviation from h(L)",
+            "box side L / r",
+            "F_AB - h(L) / (T_0/r)",
+        )
+        .with_series(zero_line(l_min, l_max))
+        .with_series(Series::new(
+            "F - h",
+            rows_c.iter().map(|r| (r[0], r[3])).collect(),
+            2,
+        )),
+    ];
+    let png = layout.figures.join("fig2-control-parameters.png");
+    render(&png, &panels, (1800, 520))?;
+    out.files.push(png);
+
+    let monotonic = by_distance
+        .windows(2)
+        .all(|w| w[1].1.abs() <= w[0].1.abs() + 1e-12);
+    let first = by_distance.first().copied().unwrap_or((f64::NAN, f64::NAN));
+    out.summary.push(row(
+        "Fig. 2a: |F| falls with D_AB and vanishes at L/2 (phi = 0.24)",
+        "yes",
+        format!(
+            "{}; F({}) = {:+.4}, |F(100)| = {:.0e}",
+            if monotonic {
+                "|F| falls monotonically"
+            } else {
+                "|F| NOT monotonic"
+            },
+            first.0,
+            first.1,
+            value_at(&by_distance, 100.0).unwrap_or(f64::NAN).abs()
+        ),
+    ));
+    let worst = by_temperature
+        .iter()
+        .map(|&(t, f)| (f / (f1 * t) - 1.0).abs())
+        .fold(0.0, f64::max);
+    out.summary.push(row(
+        "Fig. 2b: F proportional to T (phi = 0.24)",
+        "linear",
+        format!("F/T_0 constant to {worst:.1e} relative (F(T_0 = 1) = {f1:+.4})"),
+    ));
+    out.summary.push(row(
+        "Fig. 2c: F = a ln L + b (phi = 0.24)",
+        "good fit, a and b not given",
+        format!(
+            "a = {:.4}, b = {:+.4} T_0/r, rms residual {:.1e} over L = {l_min}..{l_max}",
+            fit.slope, fit.intercept, fit.rms_residual
+        ),
+    ));
+    Ok(())
+}
+
+fn pairs_rows(points: &[(f64, f64)]) -> Vec<Vec<f64>> {
+    points.iter().map(|&(x, y)| vec![x, y]).collect()
+}
+
+// ------------------------------------------------------------------------------------------------- Fig. 3
+
+fn figure_3(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let ac = linear_points(30.0, 140.0, res.ac_distances);
+    let mut ac = ac;
+    if !ac.iter().any(|d| (d - 70.0).abs() < 1e-9) {
+        ac.push(70.0);
+        ac.sort_by(f64::total_cmp);
+    }
+    let t = triple_comparison(0.24, 0.8, &ModelOptions::default(), &ac)?;
+    let y = &t.triple_y;
+    let x = &t.triple_x;
+    let f_ab = x.pairs[0].force;
+    let terms: Vec<(&str, [f64; 2])> = vec![
+        ("triple-y pair A-B", y.pairs[0].force),
+        ("triple-y pair A-D", y.pairs[1].force),
+        ("triple-y sum F_AB + F_AD", y.pair_sum),
+        ("triple-y full F_A,BD", y.full),
+        ("triple-x pair A-B", x.pairs[0].force),
+        ("triple-x pair A-C", x.pairs[1].force),
+        ("triple-x sum F_AB + F_AC", x.pair_sum),
+        ("triple-x full F_A,BC", x.full),
+    ];
+    let rows: Vec<Vec<String>> = terms
+        .iter()
+        .map(|(name, f)| {
+            vec![
+                name.to_string(),
+                f[0].to_string(),
+                f[1].to_string(),
+                f[0].hypot(f[1]).to_string(),
+            ]
+        })
+        .collect();
+    let mut h = header(&[
+        "SSW12 Fig. 3a-b: forces on A at phi = 0.24, alpha = 0.8, L = 200, R = 10 (data/configs/triple-y.toml, triple-x.toml)",
+        "f_x, f_y: Cartesian force ON A (T_0/r); pairs computed alone in the same box",
+    ]);
+    h.push(format!(
+        "triple-y e = {}; triple-x e = {}",
+        y.deviation, x.deviation
+    ));
+    let csv = layout.data.join("fig3ab-triples.csv");
+    write_csv(&csv, &h, &["term", "f_x", "f_y", "f_abs"], &rows)?;
+    out.files.push(csv);
+    let sweep_rows: Vec<Vec<f64>> = t
+        .sweep
+        .iter()
+        .map(|(d, r)| {
+            vec![
+                *d,
+                r.full[0],
+                r.full[1],
+                r.pair_sum[0],
+                r.pair_sum[1],
+                r.pairs[0].force[0],
+                r.deviation,
+            ]
+        })
+        .collect();
+    let csv = layout.data.join("fig3c-sweep-c.csv");
+    write_table(
+        Some(&csv),
+        &header(&[
+            "SSW12 Fig. 3c: C moved along x to the left of A, x_C = x_A - d_ac; force ON A (T_0/r)",
+            "e = |F_AB + F_AC - F_A,BC| / |F_AB|",
+        ]),
+        &[
+            "d_ac",
+            "full_x",
+            "full_y",
+            "pair_sum_x",
+            "pair_sum_y",
+            "pair_ab_x",
+            "e",
+        ],
+        &sweep_rows,
+    )?;
+    out.files.push(csv);
+
+    // (a) the vectors on A, in units of 0.01 T_0/r.
+    let arrow = |label: &str, f: [f64; 2], color: usize| {
+        Series::new(
+            label.to_string(),
+            vec![(0.0, 0.0), (CENTI * f[0], CENTI * f[1])],
+            color,
+        )
+    };
+    let panel_a = Panel::new(
+        "(a) triple-y: force vectors on A",
+        "f_x on A / (0.01 T_0/r)",
+        "f_y on A / (0.01 T_0/r)",
+    )
+    .with_legend(LegendPosition::UpperLeft)
+    .with_series(arrow("F_AB (B alone)", y.pairs[0].force, 0))
+    .with_series(arrow("F_AD (D alone)", y.pairs[1].force, 1))
+    .with_series(arrow("F_AB + F_AD", y.pair_sum, 2).dashed())
+    .with_series(arrow("F_A,BD (triple)", y.full, 6));
+    // (b) repulsion along AB: -f_x on A.
+    let neg = |i: usize| -> Vec<(f64, f64)> {
+        sweep_rows.iter().map(|r| (r[0], -CENTI * r[i])).collect()
+    };
+    let panel_b = Panel::new(
+        "(b) triple-x: force on A along -x against D_AC",
+        "D_AC = x_A - x_C / r",
+        "-f_x on A / (0.01 T_0/r)",
+    )
+    .with_legend(LegendPosition::LowerRight)
+    .with_series(Series::new("F_A,BC (triple)", neg(1), 6))
+    .with_series(Series::new("F_AB (B alone)", neg(5), 0).dashed())
+    .with_series(Series::new("F_AB + F_AC", neg(3), 2).dashed());
+    let panel_c = Panel::new(
+        "(c) nonadditivity e against D_AC",
+        "D_AC / r",
+        "e = |F_AB + F_AC - F_A,BC| / |F_AB|",
+    )
+    .with_series(Series::new(
+        "e",
+        sweep_rows.iter().map(|r| (r[0], r[6])).collect(),
+        3,
+    ));
+    let png = layout.figures.join("fig3-triples.png");
+    render(&png, &[panel_a, panel_b, panel_c], (1650, 520))?;
+    out.files.push(png);
+
+    let mismatch = (y.full[0] - y.pair_sum[0]).hypot(y.full[1] - y.pair_sum[1])
+        / y.pair_sum[0].hypot(y.pair_sum[1]);
+    out.summary.push(row(
+        "Fig. 3a: triple-y F_A,BD ~ vector sum F_AB + F_AD (phi = 0.24)",
+        "close to the vector sum",
+        format!(
+            "F_A,BD = ({:+.3}, {:+.3}), sum = ({:+.3}, {:+.3}) [0.01 T_0/r]; |difference|/|sum| = {:.3}",
+            CENTI * y.full[0],
+            CENTI * y.full[1],
+            CENTI * y.pair_sum[0],
+            CENTI * y.pair_sum[1],
+            mismatch
+        ),
+    ));
+    out.summary.push(row(
+        "Fig. 3b: triple-x F_A,BC below F_AB (D_AC = 70, phi = 0.24)",
+        "below: not additive",
+        format!(
+            "|F_A,BC| = {:.3} {} |F_AB| = {:.3} [0.01 T_0/r]; e = {:.3}",
+            CENTI * x.full[0].hypot(x.full[1]),
+            if x.full[0].abs() < f_ab[0].abs() {
+                "<"
+            } else {
+                ">="
+            },
+            CENTI * f_ab[0].hypot(f_ab[1]),
+            x.deviation
+        ),
+    ));
+    let (e_min, e_max) = sweep_rows
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
+            (a.min(r[6]), b.max(r[6]))
+        });
+    out.summary.push(row(
+        "Fig. 3c: e against D_AC",
+        "shown (mode coupling), no numbers in the text",
+        format!("e from {e_min:.3} to {e_max:.3} over D_AC = 30..140"),
+    ));
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------------------------- Fig. 4e
+
+fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let options = ModelOptions::default();
+    let mut panels = Vec::new();
+    let mut rows = Vec::new();
+    let mut note = String::new();
+    for box_side in [400.0, 500.0] {
+        let chain: Vec<ChainPoint> = chain_curve(0.24, 0.8, &options, box_side, res.max_chain)?;
+        let full: Vec<(f64, f64)> = chain
+            .iter()
+            .map(|p| (p.count as f64, -CENTI * p.force[0]))
+            .collect();
+        let sum: Vec<(f64, f64)> = chain
+            .iter()
+            .map(|p| (p.count as f64, -CENTI * p.pair_sum[0]))
+            .collect();
+        for p in &chain {
+            rows.push(vec![
+                box_side,
+                p.count as f64,
+                p.force[0],
+                p.force[1],
+                p.pair_sum[0],
+                p.pair_sum[1],
+            ]);
+        }
+        if let (Some(first), Some(last)) = (chain.first(), chain.last()) {
+            note.push_str(&format!(
+                "L = {box_side}: F_A = {:.3} (n = {}) .. {:.3} (n = {}), pairwise sum {:.3} .. {:.3}, |F - sum| {:.3} .. {:.3}; ",
+                -CENTI * first.force[0],
+                first.count,
+                -CENTI * last.force[0],
+                last.count,
+                -CENTI * first.pair_sum[0],
+                -CENTI * last.pair_sum[0],
+                CENTI * (first.force[0] - first.pair_sum[0]).abs(),
+                CENTI * (last.force[0] - last.pair_sum[0]).abs(),
+            ));
+        }
+        panels.push(
+            Panel::new(
+                format!("chain of n intruders, L = {box_side} r"),
+                "number of intruders n",
+                "-f_x on end intruder A / (0.01 T_0/r)",
+            )
+            .with_legend(LegendPosition::LowerRight)
+            .with_series(Series::new("Eq. (2), full chain", full, 0))
+            .with_series(Series::new("pairwise sum", sum, 1).dashed()),
+        );
+    }
+    let csv = layout.data.join("fig4e-chain.csv");
+    write_table(
+        Some(&csv),
+        &header(&[
+            "SSW12 Fig. 4e: chains of n intruders (R = 10, spacing 30) on y = L/2 at phi = 0.24, alpha = 0.8",
+            "force ON the end intruder A (leftmost) and the sum of its pair forces (T_0/r)",
+        ]),
+        &["l", "n", "force_x", "force_y", "pair_sum_x", "pair_sum_y"],
+        &rows,
+    )?;
+    out.files.push(csv);
+    let png = layout.figures.join("fig4e-chain.png");
+    render(&png, &panels, (1300, 520))?;
+    out.files.push(png);
+    out.summary.push(row(
+        "Fig. 4e: chain force against n, deviation from the pairwise sum grows with n",
+        "deviation grows with n",
+        format!("{} [0.01 T_0/r]", note.trim_end_matches("; ")),
+    ));
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------------------------- Fig. 4a-d
+
+/// Fig. 4a-d through `cli::phase::execute` (branch maps-cli). Pending until that contract is merged.
+fn figure_4_phase(
+    _layout: &Layout,
+    _res: &Resolution,
+    out: &mut ReproduceOutput,
+) -> anyhow::Result<()> {
+    // WIRE-IN (maps-cli): phi-d at alpha = 0.8 with dashed alpha = 0.7, 0.9; phi-alpha at d = 30; d-alpha at
+    // phi = 0.54; the interface surface. Each via crate::cli::phase::execute(&phase::Args { .. }).
+    out.missing
+        .push("Fig. 4a-d (phase slices): waiting for `phase` (maps-cli)".into());
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------------------------- Fig. 5
+
+/// Fig. 5 through `cli::field::execute` (branch maps-cli). Pending until that contract is merged.
+fn figure_5(_layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    // WIRE-IN (maps-cli): square configuration at phi = 0.24 and 0.54 via crate::cli::field::execute.
+    out.missing
+        .push("Fig. 5 (force fields): waiting for `field` (maps-cli)".into());
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------------------------- Table 1
+
+/// Test-intruder radius of Fig. 5 and Table 1 (r): the same as the fixed intruders.
+pub const TEST_RADIUS: f64 = 10.0;
+/// Exclusion zone of Fig. 5 and Table 1: centre distance below `1.5 (R_fixed + R_test)` = 3R.
+pub const EXCLUSION_FACTOR: f64 = 1.5;
+
+/// Our points A-D of Table 1 around the square of [`square_configuration`] (SSW12 do not give theirs). With the
+/// chord rule of docs/theory.md section 6.5 a fixed intruder acts on the test intruder only when their horizontal
+/// (or vertical) strips overlap, and every point in both strips of one corner lies inside the 3R exclusion zone,
+/// so outside it the force is along x or along y (or zero). The points sample that: A and C beside the right
+/// column (in the strips of rows y = 70 and y = 130), B above corner (130, 130), D on the diagonal (no obstacle
+/// in line, F = 0), where SSW12's D has 45 degrees.
+pub fn table_1_points() -> Vec<(String, [f64; 2])> {
+    vec![
+        ("A".into(), [165.0, 80.0]),
+        ("B".into(), [130.0, 170.0]),
+        ("C".into(), [165.0, 125.0]),
+        ("D".into(), [160.0, 160.0]),
+    ]
+}
+
+fn table_1(layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let square = square_configuration()?;
+    let points = table_1_points();
+    let options = ModelOptions::default();
+    let low: Vec<TestPointForce> = test_point_forces(
+        &square,
+        0.24,
+        0.8,
+        &options,
+        TEST_RADIUS,
+        EXCLUSION_FACTOR,
+        &points,
+    )?;
+    let high: Vec<TestPointForce> = test_point_forces(
+        &square,
+        0.54,
+        0.8,
+        &options,
+        TEST_RADIUS,
+        EXCLUSION_FACTOR,
+        &points,
+    )?;
+    let paper: [(&str, [f64; 8]); 4] = [
+        (
+            "phi = 0.24, SSW12 sim",
+            [1.0, 2.2, 3.4, 3.7, 13.0, 92.0, 51.0, 44.0],
+        ),
+        (
+            "phi = 0.24, SSW12 theory",
+            [1.17, 2.52, 3.97, 4.32, 7.0, 90.0, 60.0, 45.0],
+        ),
+        (
+            "phi = 0.54, SSW12 sim",
+            [0.2, 0.2, 0.2, 0.0, 19.0, 88.0, -32.0, f64::NAN],
+        ),
+        (
+            "phi = 0.54, SSW12 theory",
+            [0.24, 0.26, 0.25, 0.02, 28.0, 90.0, -24.0, 225.0],
+        ),
+    ];
+    let ours_row = |forces: &[TestPointForce]| -> [f64; 8] {
+        let mut r = [f64::NAN; 8];
+        for (i, p) in forces.iter().enumerate().take(4) {
+            r[i] = CENTI * p.magnitude();
+            r[4 + i] = p.angle_degrees();
+        }
+        r
+    };
+    let ours = [
+        ("phi = 0.24, ours (theory)", ours_row(&low)),
+        ("phi = 0.54, ours (theory)", ours_row(&high)),
+    ];
+    let columns = [
+        "row", "f_a", "f_b", "f_c", "f_d", "theta_a", "theta_b", "theta_c", "theta_d",
+    ];
+    let fmt = |v: f64| {
+        if v.is_nan() {
+            "-".to_string()
+        } else {
+            format!("{v:.3}")
+        }
+    };
+    let mut rows = Vec::new();
+    for (name, values) in [paper[0], paper[1], ours[0], paper[2], paper[3], ours[1]] {
+        let mut r = vec![name.to_string()];
+        r.extend(values.iter().map(|&v| fmt(v)));
+        rows.push(r);
+    }
+    let position_line = points
+        .iter()
+        .map(|(l, p)| format!("{l} = ({}, {})", p[0], p[1]))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let h = header(&[
+        "SSW12 Table 1: |F| (units 0.01 T_0/r) and angle theta = atan2(F_y, F_x) (degrees) of the force on a test intruder",
+        "square of four fixed intruders R = 10 at (70|130, 70|130), L = 200 (data/configs/square.toml); test intruder R = 10; excluded below 3R",
+        &format!("our points: {position_line}; SSW12 do not give their square or their points, so only the pattern compares"),
+    ]);
+    let csv = layout.data.join("table1.csv");
+    write_csv(&csv, &h, &columns, &rows)?;
+    out.files.push(csv);
+
+    let ratios: Vec<String> = low
+        .iter()
+        .zip(&high)
+        .map(|(l, h)| format!("{} {:.3}", l.label, h.magnitude() / l.magnitude()))
+        .collect();
+    out.summary.push(row(
+        "Table 1: |F(0.54)| / |F(0.24)| at points A-D (our points)",
+        "theory 0.21, 0.10, 0.063, 0.005 (A-D); ~0.05-0.2",
+        ratios.join(", "),
+    ));
+    let reference = ReferencePairModel::reference(options);
+    let f24 = force_against_distance(&reference, 0.24, 0.8, &[30.0])?[0].1;
+    let f54 = force_against_distance(&reference, 0.54, 0.8, &[30.0])?[0].1;
+    out.summary.push(row(
+        "Table 1 pattern for the reference pair: F(0.54) / F(0.24)",
+        "~0.05-0.2 (from the Table 1 theory rows)",
+        format!(
+            "{:.3} (F(0.24) = {f24:+.4}, F(0.54) = {f54:+.4})",
+            f54 / f24
+        ),
+    ));
+    out.summary.push(row(
+        "Table 1 theory rows (our points, phi = 0.24 | 0.54)",
+        "|F| 1.17, 2.52, 3.97, 4.32 | 0.24, 0.26, 0.25, 0.02",
+        format!(
+            "|F| {} | {}; theta {} | {}",
+            ours[0].1[..4]
+                .iter()
+                .map(|v| format!("{v:.2}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            ours[1].1[..4]
+                .iter()
+                .map(|v| format!("{v:.2}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            ours[0].1[4..]
+                .iter()
+                .map(|v| format!("{v:.0}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            ours[1].1[4..]
+                .iter()
+                .map(|v| format!("{v:.0}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        ),
+    ));
+    Ok(())
+}
+
+// ------------------------------------------------------------------------------------------------- summary
+
+/// The summary as Markdown: a table of statement / SSW12 / ours, then what is missing and the run time.
+pub fn summary_markdown(output: &ReproduceOutput, seconds: f64, quick: bool) -> String {
+    let mut text = String::from("# grancasimir reproduce: our theory beside SSW12\n\n");
+    text.push_str(&format!(
+        "Model: {}. Units: forces in T_0/r unless stated. Reference pair L = 200 r, R = 10 r, D_AB = 30 r, alpha = 0.8.{}\n\n",
+        ModelOptions::default().describe(),
+        if quick { " QUICK RUN (coarse sweeps)." } else { "" }
+    ));
+    text.push_str("| statement | SSW12 | ours |\n|---|---|---|\n");
+    for r in &output.summary {
+        let cell = |t: &str| t.replace('|', "\\|");
+        text.push_str(&format!(
+            "| {} | {} | {} |\n",
+            cell(&r.statement),
+            cell(&r.paper),
+            cell(&r.ours)
+        ));
+    }
+    if !output.missing.is_empty() {
+        text.push_str("\nNot produced:\n");
+        for m in &output.missing {
+            text.push_str(&format!("* {m}\n"));
+        }
+    }
+    text.push_str(&format!("\nComputed in {seconds:.1} s.\n"));
+    text
 }
