@@ -275,12 +275,12 @@ fn figure_1b(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
     let mut panel = Panel::new(
         "SSW12 Fig. 1b: pair force against packing fraction (L = 200 r, R = 10 r)",
         "packing fraction phi",
-        "F_AB / (T_0/r)   (> 0 repulsion)",
+        "F_AB / (0.01 T_0/r)   (> 0 repulsion)",
     )
     .with_legend(LegendPosition::LowerLeft)
     .with_series(zero_line(0.10, 0.70));
     for (i, c) in curves.iter().enumerate() {
-        let s = Series::new(c.label.clone(), c.points.clone(), i);
+        let s = Series::new(c.label.clone(), scaled(&c.points, CENTI), i);
         panel = panel.with_series(if c.variant { s.dashed() } else { s });
     }
     let png = layout.figures.join("fig1b-force-vs-phi.png");
@@ -447,21 +447,25 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         Panel::new(
             "(a) F_AB against D_AB (L = 200 r)",
             "centre distance D_AB / r",
-            "F_AB / (T_0/r)",
+            "F_AB / (0.01 T_0/r)",
         )
         .with_series(zero_line(25.0, 100.0))
-        .with_series(Series::new("Eq. (2), full model", by_distance.clone(), 0)),
+        .with_series(Series::new(
+            "Eq. (2), full model",
+            scaled(&by_distance, CENTI),
+            0,
+        )),
         Panel::new(
             "(b) F_AB against T_0 (D_AB = 30 r)",
             "temperature T_0 / T_0,ref",
-            "F_AB / (T_0,ref/r)",
+            "F_AB / (0.01 T_0,ref/r)",
         )
         .with_legend(LegendPosition::UpperLeft)
-        .with_series(Series::new("Eq. (2)", by_temperature.clone(), 0))
+        .with_series(Series::new("Eq. (2)", scaled(&by_temperature, CENTI), 0))
         .with_series(
             Series::new(
                 "linear F(1) T_0",
-                rows_b.iter().map(|r| (r[0], r[2])).collect(),
+                rows_b.iter().map(|r| (r[0], CENTI * r[2])).collect(),
                 1,
             )
             .dashed(),
@@ -469,14 +473,14 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         Panel::new(
             "(c) F_AB against L (D_AB = 30 r)",
             "box side L / r",
-            "F_AB / (T_0/r)",
+            "F_AB / (0.01 T_0/r)",
         )
         .with_legend(LegendPosition::LowerRight)
-        .with_series(Series::new("Eq. (2)", fit.points.clone(), 0))
+        .with_series(Series::new("Eq. (2)", scaled(&fit.points, CENTI), 0))
         .with_series(
             Series::new(
                 format!("h(L) = {:.4} ln L {:+.4}", fit.slope, fit.intercept),
-                fit_line,
+                scaled(&fit_line, CENTI),
                 1,
             )
             .dashed(),
@@ -484,12 +488,12 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         Panel::new(
             "(c, inset) deviation from h(L)",
             "box side L / r",
-            "F_AB - h(L) / (T_0/r)",
+            "F_AB - h(L) / (1e-4 T_0/r)",
         )
         .with_series(zero_line(l_min, l_max))
         .with_series(Series::new(
             "F - h",
-            rows_c.iter().map(|r| (r[0], r[3])).collect(),
+            rows_c.iter().map(|r| (r[0], 1e4 * r[3])).collect(),
             2,
         )),
     ];
@@ -534,6 +538,10 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         ),
     ));
     Ok(())
+}
+
+fn scaled(points: &[(f64, f64)], factor: f64) -> Vec<(f64, f64)> {
+    points.iter().map(|&(x, y)| (x, factor * y)).collect()
 }
 
 fn pairs_rows(points: &[(f64, f64)]) -> Vec<Vec<f64>> {
@@ -633,11 +641,23 @@ fn figure_3(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         "f_x on A / (0.01 T_0/r)",
         "f_y on A / (0.01 T_0/r)",
     )
-    .with_legend(LegendPosition::UpperLeft)
+    .with_legend(LegendPosition::LowerRight)
     .with_series(arrow("F_AB (B alone)", y.pairs[0].force, 0))
     .with_series(arrow("F_AD (D alone)", y.pairs[1].force, 1))
-    .with_series(arrow("F_AB + F_AD", y.pair_sum, 2).dashed())
-    .with_series(arrow("F_A,BD (triple)", y.full, 6));
+    .with_series(arrow("F_A,BD (triple)", y.full, 6))
+    .with_series(arrow("F_AB + F_AD", y.pair_sum, 2).dashed());
+    // Round axis limits (half units) with a margin, so that the zero tick is exact and the legend has room.
+    let extent = [y.full, y.pair_sum, y.pairs[0].force, y.pairs[1].force]
+        .iter()
+        .flat_map(|f| [CENTI * f[0], CENTI * f[1]])
+        .fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let limits = (
+        (2.0 * extent.0).floor() / 2.0 - 0.5,
+        (2.0 * extent.1).ceil() / 2.0 + 1.5,
+    );
+    let mut panel_a = panel_a;
+    panel_a.x_range = Some(limits);
+    panel_a.y_range = Some(limits);
     // (b) repulsion along AB: -f_x on A.
     let neg = |i: usize| -> Vec<(f64, f64)> {
         sweep_rows.iter().map(|r| (r[0], -CENTI * r[i])).collect()
@@ -749,11 +769,11 @@ fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
         }
         panels.push(
             Panel::new(
-                format!("chain of n intruders, L = {box_side} r"),
+                format!("(e) force on the end of a chain of n, L = {box_side} r"),
                 "number of intruders n",
                 "-f_x on end intruder A / (0.01 T_0/r)",
             )
-            .with_legend(LegendPosition::LowerRight)
+            .with_legend(LegendPosition::UpperLeft)
             .with_series(Series::new("Eq. (2), full chain", full, 0))
             .with_series(Series::new("pairwise sum", sum, 1).dashed()),
         );

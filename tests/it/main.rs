@@ -4,5 +4,6 @@ mod common;
 mod forces;
 mod maps;
 mod md;
+mod reproduce;
 mod theory;
 mod validate;
