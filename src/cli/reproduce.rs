@@ -869,6 +869,18 @@ fn table_1(layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> any
         EXCLUSION_FACTOR,
         &points,
     )?;
+    write_table_1(layout, &low, &high, out)
+}
+
+/// Table 1 from the point forces at phi = 0.24 (`low`) and 0.54 (`high`): CSV beside SSW12's rows, and the
+/// summary rows.
+fn write_table_1(
+    layout: &Layout,
+    low: &[TestPointForce],
+    high: &[TestPointForce],
+    out: &mut ReproduceOutput,
+) -> anyhow::Result<()> {
+    let options = ModelOptions::default();
     let paper: [(&str, [f64; 8]); 4] = [
         (
             "phi = 0.24, SSW12 sim",
@@ -896,8 +908,8 @@ fn table_1(layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> any
         r
     };
     let ours = [
-        ("phi = 0.24, ours (theory)", ours_row(&low)),
-        ("phi = 0.54, ours (theory)", ours_row(&high)),
+        ("phi = 0.24, ours (theory)", ours_row(low)),
+        ("phi = 0.54, ours (theory)", ours_row(high)),
     ];
     let columns = [
         "row", "f_a", "f_b", "f_c", "f_d", "theta_a", "theta_b", "theta_c", "theta_d",
@@ -915,9 +927,9 @@ fn table_1(layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> any
         r.extend(values.iter().map(|&v| fmt(v)));
         rows.push(r);
     }
-    let position_line = points
+    let position_line = low
         .iter()
-        .map(|(l, p)| format!("{l} = ({}, {})", p[0], p[1]))
+        .map(|p| format!("{} = ({}, {})", p.label, p.position[0], p.position[1]))
         .collect::<Vec<_>>()
         .join(", ");
     let h = header(&[
@@ -931,8 +943,14 @@ fn table_1(layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> any
 
     let ratios: Vec<String> = low
         .iter()
-        .zip(&high)
-        .map(|(l, h)| format!("{} {:.3}", l.label, h.magnitude() / l.magnitude()))
+        .zip(high)
+        .map(|(l, h)| {
+            if l.magnitude() == 0.0 {
+                format!("{} 0/0 (force-free point)", l.label)
+            } else {
+                format!("{} {:.3}", l.label, h.magnitude() / l.magnitude())
+            }
+        })
         .collect();
     out.summary.push(row(
         "Table 1: |F(0.54)| / |F(0.24)| at points A-D (our points)",
