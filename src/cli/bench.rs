@@ -1,10 +1,145 @@
-//! The `bench` command (not yet implemented).
+//! `grancasimir bench md`: collisions per CPU-second of the event-driven engine, one thread.
+//!
+//! Systems: the reference system (L = 200, R = 10, two intruders D = 30 apart on y = L/2, alpha = 0.8, one kick
+//! per disk per Enskog collision time, per-disk schedule) at phi = 0.24 and 0.66, then a scaling series at
+//! phi = 0.66 with the same intruder pair and the box side scaled so that N = 1000 ... 100000. Each system is
+//! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
+//! utime + stime from /proc/thread-self/stat (clock ticks of 1/100 s); on systems without it, wall time.
+
+use crate::md::{MdSettings, Simulation};
+use crate::{Configuration, StatePoint};
 
 /// Arguments of `grancasimir bench`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// What to benchmark (only `md`).
+    #[arg(value_parser = ["md"])]
+    pub target: String,
+    /// Fewer collisions and a shorter scaling series (about 10 s instead of a few minutes).
+    #[arg(long)]
+    pub quick: bool,
+    /// Only the two reference systems.
+    #[arg(long)]
+    pub reference_only: bool,
+    /// Repetitions per system; the median rate is printed.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
+    /// Kick rate (kicks per disk per Enskog collision time).
+    #[arg(long, default_value_t = 1.0)]
+    pub kick_rate: f64,
+    /// Cell width in r.
+    #[arg(long, default_value_t = 2.0)]
+    pub cell_width: f64,
+}
+
+/// CPU seconds used by this thread so far.
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may contain spaces).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of the full line, i.e. 11 and 12 after the state field (index 0).
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
+/// One benchmark row.
+#[derive(Debug, Clone, Copy)]
+pub struct Row {
+    /// Disks.
+    pub n: usize,
+    /// Packing fraction.
+    pub phi: f64,
+    /// Restitution.
+    pub alpha: f64,
+    /// Collisions timed.
+    pub collisions: u64,
+    /// CPU seconds.
+    pub cpu_seconds: f64,
+}
+
+/// Time one system: warm-up `warm` collisions per disk, then `timed` collisions per disk.
+pub fn time_system(
+    phi: f64,
+    box_side: f64,
+    settings: &MdSettings,
+    warm: f64,
+    timed: f64,
+) -> anyhow::Result<Row> {
+    let point = StatePoint::new(phi, 0.8)?;
+    let geometry = Configuration::reference_pair(box_side, 10.0, 30.0)?;
+    let mut sim = Simulation::new(&point, &geometry, settings, 7)?;
+    let n = sim.engine().disk_count();
+    let engine = sim.engine_mut();
+    let warm_target = (warm * n as f64 / 2.0) as u64;
+    engine.run_until(warm_target, f64::MAX);
+    engine.resort_by_cell();
+    let start_collisions = engine.counters().disk_collisions;
+    let target = start_collisions + (timed * n as f64 / 2.0) as u64;
+    let wall = std::time::Instant::now();
+    let cpu0 = thread_cpu_seconds();
+    engine.run_until(target, f64::MAX);
+    let cpu = match (cpu0, thread_cpu_seconds()) {
+        (Some(a), Some(b)) => b - a,
+        _ => wall.elapsed().as_secs_f64(),
+    };
+    Ok(Row {
+        n,
+        phi,
+        alpha: 0.8,
+        collisions: engine.counters().disk_collisions - start_collisions,
+        cpu_seconds: cpu,
+    })
+}
+
+/// Box side giving about `n` disks at `phi` with the reference intruder pair (R = 10).
+pub fn box_side_for(n: usize, phi: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    (n as f64 * pi / phi + 2.0 * pi * 100.0).sqrt()
+}
 
 /// Run `grancasimir bench`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`grancasimir bench` is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let settings = MdSettings {
+        kick_rate: args.kick_rate,
+        cell_width: args.cell_width,
+        samples: 0,
+        ..MdSettings::default()
+    };
+    let (warm, timed) = if args.quick {
+        (20.0, 60.0)
+    } else {
+        (50.0, 300.0)
+    };
+    let mut systems: Vec<(f64, f64)> = vec![(0.24, 200.0), (0.66, 200.0)];
+    if !args.reference_only {
+        let sizes: &[usize] = if args.quick {
+            &[1000, 10000, 30000]
+        } else {
+            &[1000, 3000, 10000, 30000, 100000]
+        };
+        systems.extend(sizes.iter().map(|&n| (0.66, box_side_for(n, 0.66))));
+    }
+    println!("n,phi,alpha,collisions,cpu_seconds,collisions_per_cpu_second");
+    for (phi, l) in systems {
+        let mut rows = Vec::new();
+        for _ in 0..args.repeat.max(1) {
+            rows.push(time_system(phi, l, &settings, warm, timed)?);
+        }
+        rows.sort_by(|a, b| {
+            (a.collisions as f64 / a.cpu_seconds).total_cmp(&(b.collisions as f64 / b.cpu_seconds))
+        });
+        let r = rows[rows.len() / 2];
+        println!(
+            "{},{},{},{},{:.2},{:.0}",
+            r.n,
+            r.phi,
+            r.alpha,
+            r.collisions,
+            r.cpu_seconds,
+            r.collisions as f64 / r.cpu_seconds
+        );
+    }
+    Ok(())
 }

@@ -1,4 +1,5 @@
 //! The only modules besides `plot` that touch files: TOML configurations, CSV output, checkpoints.
 
+pub mod checkpoint;
 pub mod config;
 pub mod csv_out;

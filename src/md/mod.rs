@@ -1,7 +1,194 @@
 //! The embedded event-driven MD engine: inelastic hard disks, random driving, immobile intruders, periodic box
 //! (docs/md-engine.md). Knows nothing of the theory.
+//!
+//! # Model and conventions
+//! * `N` small disks of radius `r` and mass `m` (reduced units `r = m = 1`), restitution `alpha` for disk-disk
+//!   collisions and `wall_restitution` (default `alpha`) for disk-intruder collisions; intruders are immobile
+//!   disks of infinite mass ([`crate::geometry::Configuration`]).
+//! * **Packing fraction over the free area**: `phi` counts the small disks over the box area minus the intruder
+//!   areas, `N = round(phi * A_free / (pi r^2))`, `A_free = L^2 - sum_k pi R_k^2`
+//!   ([`crate::geometry::Configuration::free_area`]). The number density used everywhere is `n = N / A_free`,
+//!   the same `n = phi/(pi r^2)` as [`crate::state_point::StatePoint::number_density`].
+//! * Driving (docs/theory.md section 1.1): Gaussian white noise of strength `xi^2` per component, `xi` from
+//!   [`crate::state_point::StatePoint::driving_strength`] (by default the `xi` that holds the Enskog mean-field
+//!   temperature at `T_0 = 1`). Two schedules ([`KickSchedule`]):
+//!   - `per-disk`: paired kick events. Every disk owns a kick event every `2/lambda`; at it the disk gets a
+//!     Gaussian increment `Delta` (variance `xi^2/lambda` per component) and a uniformly drawn other disk gets
+//!     `-Delta`. So each disk receives kicks at total rate `lambda`, each of variance `xi^2/lambda`, the noise
+//!     has variance rate `xi^2` per component, and the total momentum is conserved exactly (the pairing only
+//!     removes the `k = 0` component of the noise). A kick re-predicts the two kicked disks only.
+//!   - `global`: every `dt_k = 1/lambda` all disks get independent increments of variance `xi^2 dt_k`, minus
+//!     their mean (scaled by `sqrt(N/(N-1))` to keep the variance), so the total momentum is again conserved.
+//!
+//!   `lambda = kick_rate * omega_E(T_0)`, with `omega_E` the Enskog collision frequency of docs/theory.md
+//!   section 2; `kick_rate` is therefore "kicks per disk per Enskog collision time" (default 1).
+//! * Inelastic collapse guard (TC model): a collision less than `t_c` after the previous collision of either
+//!   disk is elastic. `t_c = collapse_time / omega_E(T_0)`; the firings are counted and reported.
+//! * Time unit `r sqrt(m/T_0)`, forces in `T_0/r`, pressures in `T_0/r^2` (docs/theory.md section 1.2).
+//!
+//! # Design (docs/md-engine.md, "Design hints")
+//! * [`prediction`]: pure time-of-impact functions returning `Option<f64>`; [`collision`]: collision rules
+//!   returning velocity changes (impulse records); [`scheduler`]: an indexed binary heap holding exactly one
+//!   event per disk; [`engine`]: delayed states, cell list with crossing events, intruders as obstacles
+//!   registered in the cells they reach, lazy invalidation by per-disk counters, periodic re-sort by cell.
+//! * [`simulation`]: the measurement driver (warm-up, intervals, observers, checkpoints) and its results;
+//!   [`statistics`]: block averaging and the Gaussian fit; [`observers`]: structure factors.
 
-/// MD run parameters as read from the `[md]` section of a configuration file.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub mod collision;
+pub mod engine;
+pub mod initial;
+pub mod observers;
+pub mod prediction;
+pub mod scheduler;
+pub mod simulation;
+pub mod statistics;
+
+pub use engine::{Engine, EngineCounters};
+pub use simulation::{IntervalRecord, Results, Simulation, StopRule, StructureFactors};
+pub use statistics::{block_standard_error, ForceStatistics, SeriesStatistics};
+
+use crate::error::{Error, Result};
+
+/// How the white-noise driving is realised (see the module docs).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum KickSchedule {
+    /// Paired per-disk kick events at rate `lambda` per disk.
+    #[default]
+    PerDisk,
+    /// All disks kicked together every `dt_k = 1/lambda`.
+    Global,
+}
+
+/// MD run parameters as read from the `[md]` section of a configuration file. Every key has a default.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct MdSettings {}
+pub struct MdSettings {
+    /// Number of measurement intervals (default 200).
+    pub intervals: usize,
+    /// Interval length `tau` in disk-disk collisions per disk (default 250, as SSW12). An interval ends after
+    /// `tau * N / 2` disk-disk collisions.
+    pub tau: f64,
+    /// Warm-up length in collisions per disk, discarded (default 100); the warm-up is then extended in steps of
+    /// 20 collisions per disk until two successive steps have temperatures within 3 % (at most 10 steps).
+    pub warmup: f64,
+    /// Kick rate `lambda / omega_E(T_0)`: kicks received per disk per Enskog collision time (default 1).
+    pub kick_rate: f64,
+    /// Kick schedule (default `per-disk`).
+    pub schedule: KickSchedule,
+    /// Restitution of disk-intruder collisions (default: the disk-disk `alpha`).
+    pub wall_restitution: Option<f64>,
+    /// Collapse-guard time `t_c` in units of the Enskog collision time `1/omega_E(T_0)` (default 1e-5).
+    pub collapse_time: f64,
+    /// Structure-factor samples per interval (default 4; 0 switches the structure factors off).
+    pub samples: usize,
+    /// Largest wavevector index: `k = 2 pi (m_x, m_y)/L` with `|m_x|, |m_y| <= max_mode` (default 6).
+    pub max_mode: usize,
+    /// Smallest cell width of the cell list, in `r` (default 2, one diameter; must be at least 2).
+    pub cell_width: f64,
+    /// Random seed (default 1).
+    pub seed: u64,
+    /// Minutes between checkpoints in the `md` command (default 5).
+    pub checkpoint_minutes: f64,
+}
+
+impl Default for MdSettings {
+    fn default() -> Self {
+        MdSettings {
+            intervals: 200,
+            tau: 250.0,
+            warmup: 100.0,
+            kick_rate: 1.0,
+            schedule: KickSchedule::PerDisk,
+            wall_restitution: None,
+            collapse_time: 1e-5,
+            samples: 4,
+            max_mode: 6,
+            cell_width: 2.0,
+            seed: 1,
+            checkpoint_minutes: 5.0,
+        }
+    }
+}
+
+impl MdSettings {
+    /// Check every parameter; errors name the key, its value and the valid range.
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] for a non-positive `tau` or `kick_rate`, a negative `warmup` or `collapse_time`,
+    /// a `wall_restitution` outside `(0, 1]`, a `cell_width` below 2, `max_mode` above 64 or zero intervals.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tau.is_finite() && self.tau > 0.0) {
+            return Err(Error::out_of_range(
+                "tau",
+                self.tau,
+                "tau > 0 (collisions per disk per interval)",
+            ));
+        }
+        if self.intervals == 0 {
+            return Err(Error::out_of_range("intervals", 0.0, "intervals >= 1"));
+        }
+        if !(self.warmup.is_finite() && self.warmup >= 0.0) {
+            return Err(Error::out_of_range(
+                "warmup",
+                self.warmup,
+                "warmup >= 0 (collisions per disk)",
+            ));
+        }
+        if !(self.kick_rate.is_finite() && self.kick_rate > 0.0) {
+            return Err(Error::out_of_range(
+                "kick_rate",
+                self.kick_rate,
+                "kick_rate > 0 (kicks per disk per Enskog collision time)",
+            ));
+        }
+        if let Some(a) = self.wall_restitution {
+            if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+                return Err(Error::out_of_range(
+                    "wall_restitution",
+                    a,
+                    "0 < wall_restitution <= 1",
+                ));
+            }
+        }
+        if !(self.collapse_time.is_finite() && self.collapse_time >= 0.0) {
+            return Err(Error::out_of_range(
+                "collapse_time",
+                self.collapse_time,
+                "collapse_time >= 0 (Enskog collision times)",
+            ));
+        }
+        if self.max_mode > 64 {
+            return Err(Error::out_of_range(
+                "max_mode",
+                self.max_mode as f64,
+                "0 <= max_mode <= 64",
+            ));
+        }
+        if !(self.cell_width.is_finite() && self.cell_width >= 2.0) {
+            return Err(Error::out_of_range(
+                "cell_width",
+                self.cell_width,
+                "cell_width >= 2 (one disk diameter, in r)",
+            ));
+        }
+        if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes > 0.0) {
+            return Err(Error::out_of_range(
+                "checkpoint_minutes",
+                self.checkpoint_minutes,
+                "checkpoint_minutes > 0",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,982 @@
+//! The event loop: disks with delayed states, the cell list, intruders as obstacles, kicks, and the one-event-
+//! per-disk queue with lazy invalidation.
+//!
+//! # Invariants (checked by [`Engine::validate_state`])
+//! * Every disk carries its own time `t_i`; its position at time `t` is `r_i + v_i (t - t_i)`. A disk is
+//!   streamed only when it takes part in an event or at a global synchronisation.
+//! * Every disk is a member of exactly one cell, the one holding its current position (up to rounding); it
+//!   leaves it by a cell-crossing event, which wraps the position at the box edge. Crossings do not change the
+//!   trajectory, so they do not bump the disk's counter.
+//! * Every disk has exactly one event in the queue: the earliest of its cell crossing, its own kick, an
+//!   intruder collision and a collision with a disk of the 3x3 stencil of cells. A disk event remembers the
+//!   partner's counter; if the partner changed velocity since, the event is stale and the disk is re-predicted
+//!   when it comes up (no deletion).
+
+use super::collision;
+use super::initial;
+use super::prediction::{contact_time, slab_exit_time};
+use super::scheduler::EventQueue;
+use super::{KickSchedule, MdSettings};
+use crate::error::{Error, Result};
+use crate::geometry::{minimum_image, Configuration};
+use crate::state_point::StatePoint;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+
+/// "Never" as a finite number (infinity does not survive JSON checkpoints).
+pub const NEVER: f64 = f64::MAX;
+
+const NO_PARTNER: u32 = u32::MAX;
+
+/// One small disk with its delayed state.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct Disk {
+    /// Position x at the disk's own time (length).
+    pub x: f64,
+    /// Position y at the disk's own time (length).
+    pub y: f64,
+    /// Velocity x (length/time).
+    pub vx: f64,
+    /// Velocity y (length/time).
+    pub vy: f64,
+    /// The disk's own time (time).
+    pub time: f64,
+    /// Time of the disk's last collision (for the collapse guard).
+    pub last_collision: f64,
+    /// Time of the disk's next own kick (per-disk schedule).
+    pub next_kick: f64,
+    /// Number of velocity changes so far (lazy event invalidation).
+    pub counter: u32,
+    /// Cell index.
+    pub cell: u32,
+}
+
+/// Kinds of per-disk event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EventKind {
+    /// Collision with another disk (`partner`).
+    Disk,
+    /// Collision with intruder `partner`.
+    Intruder,
+    /// Leaving the cell through an x face.
+    CrossX,
+    /// Leaving the cell through a y face.
+    CrossY,
+    /// The disk's own (paired) kick.
+    Kick,
+    /// Nothing ever happens (a disk at rest).
+    Idle,
+}
+
+/// A predicted event of one disk.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct Event {
+    /// Absolute time (time).
+    pub time: f64,
+    /// What happens.
+    pub kind: EventKind,
+    /// The partner disk or intruder index.
+    pub partner: u32,
+    /// The partner disk's counter at prediction time.
+    pub partner_counter: u32,
+}
+
+/// The cell list: a square grid of cells at least one diameter wide, each with a fixed-capacity member list,
+/// and the intruders registered as obstacles in every cell whose disks can reach them.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Grid {
+    per_side: usize,
+    /// Cell boundaries, `bounds[k] = k w`, with `bounds[per_side] = L` exactly.
+    bounds: Vec<f64>,
+    capacity: usize,
+    members: Vec<u32>,
+    counts: Vec<u32>,
+    obstacle_start: Vec<u32>,
+    obstacles: Vec<u32>,
+}
+
+impl Grid {
+    fn new(
+        box_side: f64,
+        min_width: f64,
+        disk_radius: f64,
+        intruders: &[Obstacle],
+    ) -> Result<Self> {
+        let per_side = (box_side / min_width).floor() as usize;
+        if per_side < 3 {
+            return Err(Error::invalid(
+                "box_side",
+                format!(
+                    "the box (side {box_side}) must hold at least 3 cells of width {min_width} per side (L >= 3 \
+                     cell widths)"
+                ),
+            ));
+        }
+        if per_side > 1 << 15 {
+            return Err(Error::out_of_range(
+                "box_side",
+                box_side,
+                "at most 32768 cells per side",
+            ));
+        }
+        let width = box_side / per_side as f64;
+        let mut bounds: Vec<f64> = (0..=per_side).map(|k| k as f64 * width).collect();
+        bounds[per_side] = box_side;
+        // Pigeonhole: sub-squares of side < sqrt(2) r hold at most one centre; margin for rounding.
+        let sub = (width / (std::f64::consts::SQRT_2 * disk_radius) + 1e-9).ceil() as usize;
+        let capacity = sub * sub + 2;
+        let cells = per_side * per_side;
+        let mut obstacle_start = Vec::with_capacity(cells + 1);
+        let mut obstacles = Vec::new();
+        for c in 0..cells {
+            obstacle_start.push(obstacles.len() as u32);
+            let (cx, cy) = (c % per_side, c / per_side);
+            for (k, o) in intruders.iter().enumerate() {
+                // Distance from the intruder centre to the cell rectangle (minimum image), against R + r.
+                let mid = [
+                    0.5 * (bounds[cx] + bounds[cx + 1]),
+                    0.5 * (bounds[cy] + bounds[cy + 1]),
+                ];
+                let dx =
+                    (minimum_image(o.center[0] - mid[0], box_side).abs() - 0.5 * width).max(0.0);
+                let dy =
+                    (minimum_image(o.center[1] - mid[1], box_side).abs() - 0.5 * width).max(0.0);
+                let reach = o.contact + 1e-9 * box_side;
+                if dx * dx + dy * dy <= reach * reach {
+                    obstacles.push(k as u32);
+                }
+            }
+        }
+        obstacle_start.push(obstacles.len() as u32);
+        Ok(Grid {
+            per_side,
+            bounds,
+            capacity,
+            members: vec![0; cells * capacity],
+            counts: vec![0; cells],
+            obstacle_start,
+            obstacles,
+        })
+    }
+
+    fn cell_of(&self, x: f64, y: f64) -> usize {
+        let w = self.bounds[1];
+        let cx = ((x / w) as usize).min(self.per_side - 1);
+        let cy = ((y / w) as usize).min(self.per_side - 1);
+        cy * self.per_side + cx
+    }
+
+    #[inline(always)]
+    fn insert(&mut self, cell: usize, disk: u32) {
+        let n = self.counts[cell] as usize;
+        assert!(
+            n < self.capacity,
+            "cell list overflow (capacity {}): disks overlap, an engine bug",
+            self.capacity
+        );
+        self.members[cell * self.capacity + n] = disk;
+        self.counts[cell] += 1;
+    }
+
+    #[inline(always)]
+    fn remove(&mut self, cell: usize, disk: u32) {
+        let n = self.counts[cell] as usize;
+        let base = cell * self.capacity;
+        let list = &mut self.members[base..base + n];
+        let at = list
+            .iter()
+            .position(|&m| m == disk)
+            .expect("disk is a member of its cell");
+        list[at] = list[n - 1];
+        self.counts[cell] -= 1;
+    }
+
+    #[inline(always)]
+    fn members(&self, cell: usize) -> &[u32] {
+        let base = cell * self.capacity;
+        &self.members[base..base + self.counts[cell] as usize]
+    }
+
+    fn clear(&mut self) {
+        self.counts.iter_mut().for_each(|c| *c = 0);
+    }
+}
+
+/// An intruder as the engine sees it.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+struct Obstacle {
+    center: [f64; 2],
+    /// `R + r`.
+    contact: f64,
+}
+
+/// Event counts since the start.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct EngineCounters {
+    /// Disk-disk collisions.
+    pub disk_collisions: u64,
+    /// Disk-intruder collisions.
+    pub intruder_collisions: u64,
+    /// Cell crossings.
+    pub cell_crossings: u64,
+    /// Kick events (per-disk: one per kicked pair; global: one per kicked disk).
+    pub kicks: u64,
+    /// Stale events met and re-predicted.
+    pub stale_events: u64,
+    /// Collisions made elastic by the collapse guard.
+    pub guard_firings: u64,
+}
+
+/// The event-driven engine. See the module docs for the invariants and [`crate::md`] for the model.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Engine {
+    box_side: f64,
+    disk_radius: f64,
+    disk_mass: f64,
+    contact: f64,
+    restitution: f64,
+    wall_restitution: f64,
+    collapse_time: f64,
+    schedule: KickSchedule,
+    /// Driving strength `xi`; zero switches the driving off.
+    driving_strength: f64,
+    /// Kicks received per disk per unit time, `lambda`.
+    kick_rate: f64,
+    next_global_kick: f64,
+    intruders: Vec<Obstacle>,
+    time: f64,
+    disks: Vec<Disk>,
+    events: Vec<Event>,
+    queue: EventQueue,
+    grid: Grid,
+    rng: Xoshiro256PlusPlus,
+    counters: EngineCounters,
+    /// Cumulative momentum given to each intruder by disk collisions (mass length/time).
+    intruder_impulse: Vec<[f64; 2]>,
+    /// Cumulative `sum |r_ij| J_ij` over disk-disk collisions (virial, mass length^2/time).
+    virial: f64,
+}
+
+impl Engine {
+    /// Set up a state: `N = round(phi A_free / (pi r^2))` disks placed without overlap, Maxwellian velocities
+    /// at `T_0`, zero total momentum, all events predicted.
+    ///
+    /// # Errors
+    /// Invalid settings, a state point giving no disks, a box too small for three cells, or a packing fraction
+    /// too high to place the disks.
+    pub fn new(
+        point: &StatePoint,
+        configuration: &Configuration,
+        settings: &MdSettings,
+        seed: u64,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let radius = point.disk_radius();
+        let phi = point.packing_fraction();
+        let area_per_disk = std::f64::consts::PI * radius * radius;
+        let count = (phi * configuration.free_area() / area_per_disk).round() as usize;
+        if count < 2 {
+            return Err(Error::invalid(
+                "phi",
+                format!(
+                    "phi = {phi} gives {count} disks in the free area {:.3}; at least 2 are needed",
+                    configuration.free_area()
+                ),
+            ));
+        }
+        if count >= u32::MAX as usize / 2 {
+            return Err(Error::out_of_range("phi", phi, "fewer than 2^31 disks"));
+        }
+        let temperature = point.mean_field_temperature();
+        let omega = point.enskog_collision_frequency(temperature);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let positions = initial::place_disks(count, radius, phi, configuration, &mut rng)?;
+        let velocities =
+            initial::maxwellian_velocities(count, temperature, point.disk_mass(), &mut rng);
+        let intruders: Vec<Obstacle> = configuration
+            .intruders()
+            .iter()
+            .map(|k| Obstacle {
+                center: k.center,
+                contact: k.radius + radius,
+            })
+            .collect();
+        let grid = Grid::new(
+            configuration.box_side(),
+            settings.cell_width * radius,
+            radius,
+            &intruders,
+        )?;
+        let xi = point.driving_strength();
+        let kick_rate = settings.kick_rate * omega;
+        let mut disks: Vec<Disk> = positions
+            .iter()
+            .zip(&velocities)
+            .map(|(p, v)| Disk {
+                x: p[0],
+                y: p[1],
+                vx: v[0],
+                vy: v[1],
+                time: 0.0,
+                last_collision: -NEVER,
+                next_kick: NEVER,
+                counter: 0,
+                cell: 0,
+            })
+            .collect();
+        let driven = xi > 0.0;
+        if driven && settings.schedule == KickSchedule::PerDisk {
+            // Own kick events every 2/lambda, random phases.
+            let period = 2.0 / kick_rate;
+            for d in disks.iter_mut() {
+                d.next_kick = period * rng.random::<f64>();
+            }
+        }
+        let next_global_kick = if driven && settings.schedule == KickSchedule::Global {
+            1.0 / kick_rate
+        } else {
+            NEVER
+        };
+        let mut engine = Engine {
+            box_side: configuration.box_side(),
+            disk_radius: radius,
+            disk_mass: point.disk_mass(),
+            contact: 2.0 * radius,
+            restitution: point.restitution(),
+            wall_restitution: settings.wall_restitution.unwrap_or(point.restitution()),
+            collapse_time: settings.collapse_time / omega,
+            schedule: settings.schedule,
+            driving_strength: xi,
+            kick_rate,
+            next_global_kick,
+            intruder_impulse: vec![[0.0; 2]; intruders.len()],
+            intruders,
+            time: 0.0,
+            disks,
+            events: Vec::new(),
+            queue: EventQueue::default(),
+            grid,
+            rng,
+            counters: EngineCounters::default(),
+            virial: 0.0,
+        };
+        engine.rebuild_cells();
+        engine.rebuild_events();
+        Ok(engine)
+    }
+
+    /// Switch the driving off (an undriven, e.g. elastic, run).
+    pub fn disable_driving(&mut self) {
+        self.driving_strength = 0.0;
+        self.next_global_kick = NEVER;
+        for d in self.disks.iter_mut() {
+            d.next_kick = NEVER;
+        }
+        self.rebuild_events();
+    }
+
+    /// Number of disks `N`.
+    pub fn disk_count(&self) -> usize {
+        self.disks.len()
+    }
+    /// Current time (time unit `r sqrt(m/T_0)`).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Event counts.
+    pub fn counters(&self) -> EngineCounters {
+        self.counters
+    }
+    /// Box side `L`.
+    pub fn box_side(&self) -> f64 {
+        self.box_side
+    }
+    /// Disk mass.
+    pub fn disk_mass(&self) -> f64 {
+        self.disk_mass
+    }
+    /// Disk radius.
+    pub fn disk_radius(&self) -> f64 {
+        self.disk_radius
+    }
+    /// Kicks received per disk per unit time, `lambda` (1/time).
+    pub fn kick_rate(&self) -> f64 {
+        self.kick_rate
+    }
+    /// Number of cells per side of the cell list.
+    pub fn cells_per_side(&self) -> usize {
+        self.grid.per_side
+    }
+    /// Cumulative momentum given to each intruder (mass length/time), in input order.
+    pub fn intruder_impulses(&self) -> &[[f64; 2]] {
+        &self.intruder_impulse
+    }
+    /// Cumulative disk-disk virial `sum_collisions |r_ij| J_ij` (mass length^2/time).
+    pub fn virial(&self) -> f64 {
+        self.virial
+    }
+
+    /// Position of disk `i` at the current time.
+    #[inline(always)]
+    fn position_now(&self, i: usize) -> [f64; 2] {
+        let d = &self.disks[i];
+        let dt = self.time - d.time;
+        [d.x + d.vx * dt, d.y + d.vy * dt]
+    }
+
+    /// Positions (in `[0, L)` up to rounding) and velocities of all disks at the current time.
+    pub fn positions_and_velocities(&self) -> Vec<([f64; 2], [f64; 2])> {
+        (0..self.disks.len())
+            .map(|i| {
+                let p = self.position_now(i);
+                (
+                    [
+                        p[0].rem_euclid(self.box_side),
+                        p[1].rem_euclid(self.box_side),
+                    ],
+                    [self.disks[i].vx, self.disks[i].vy],
+                )
+            })
+            .collect()
+    }
+
+    /// Total kinetic energy `sum m v^2 / 2`.
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * self.disk_mass
+            * self
+                .disks
+                .iter()
+                .map(|d| d.vx * d.vx + d.vy * d.vy)
+                .sum::<f64>()
+    }
+
+    /// Kinetic temperature `sum m v^2 / (2 N)` (energy; 2D, `k_B = 1`).
+    pub fn temperature(&self) -> f64 {
+        self.kinetic_energy() / self.disks.len() as f64
+    }
+
+    /// Total momentum of the disks.
+    pub fn total_momentum(&self) -> [f64; 2] {
+        let mut p = [0.0; 2];
+        for d in &self.disks {
+            p[0] += self.disk_mass * d.vx;
+            p[1] += self.disk_mass * d.vy;
+        }
+        p
+    }
+
+    /// A 64-bit digest (FNV-1a over the bit patterns) of all positions, velocities and disk times and the
+    /// current time: equal digests mean bitwise-equal trajectories.
+    pub fn state_digest(&self) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut feed = |v: f64| {
+            for b in v.to_bits().to_le_bytes() {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        feed(self.time);
+        for d in &self.disks {
+            feed(d.x);
+            feed(d.y);
+            feed(d.vx);
+            feed(d.vy);
+            feed(d.time);
+        }
+        h
+    }
+
+    fn rebuild_cells(&mut self) {
+        self.grid.clear();
+        for i in 0..self.disks.len() {
+            let p = self.position_now(i);
+            let (x, y) = (
+                p[0].rem_euclid(self.box_side),
+                p[1].rem_euclid(self.box_side),
+            );
+            let (x, y) = (
+                if x >= self.box_side { 0.0 } else { x },
+                if y >= self.box_side { 0.0 } else { y },
+            );
+            let d = &mut self.disks[i];
+            d.x = x;
+            d.y = y;
+            d.time = self.time;
+            let cell = self.grid.cell_of(x, y);
+            d.cell = cell as u32;
+            self.grid.insert(cell, i as u32);
+        }
+    }
+
+    /// Re-predict every disk and rebuild the queue (after a global change of velocities).
+    fn rebuild_events(&mut self) {
+        self.events = (0..self.disks.len()).map(|i| self.predict(i)).collect();
+        let times: Vec<f64> = self.events.iter().map(|e| e.time).collect();
+        self.queue = EventQueue::build(&times);
+    }
+
+    /// Stream every disk to the current time (no change of trajectories, so events stay valid).
+    pub fn synchronise(&mut self) {
+        let t = self.time;
+        for d in self.disks.iter_mut() {
+            let dt = t - d.time;
+            d.x += d.vx * dt;
+            d.y += d.vy * dt;
+            d.time = t;
+        }
+    }
+
+    /// Renumber the disks in cell order (keeps the stencil in cache) and re-predict everything.
+    pub fn resort_by_cell(&mut self) {
+        self.synchronise();
+        let mut order: Vec<u32> = (0..self.disks.len() as u32).collect();
+        order.sort_by_key(|&i| (self.disks[i as usize].cell, i));
+        self.disks = order.iter().map(|&i| self.disks[i as usize]).collect();
+        self.grid.clear();
+        for i in 0..self.disks.len() {
+            self.grid.insert(self.disks[i].cell as usize, i as u32);
+        }
+        self.rebuild_events();
+    }
+
+    /// The next event of disk `i`, predicted from the current time (pure in the state).
+    #[inline]
+    fn predict(&self, i: usize) -> Event {
+        let t = self.time;
+        let d = &self.disks[i];
+        let dt0 = t - d.time;
+        let x = d.x + d.vx * dt0;
+        let y = d.y + d.vy * dt0;
+        let (vx, vy) = (d.vx, d.vy);
+        let grid = &self.grid;
+        let n = grid.per_side;
+        let cell = d.cell as usize;
+        let (cx, cy) = (cell % n, cell / n);
+        let mut best = NEVER;
+        let mut kind = EventKind::Idle;
+        let mut partner = NO_PARTNER;
+        if let Some(s) = slab_exit_time(x, vx, grid.bounds[cx], grid.bounds[cx + 1]) {
+            best = s;
+            kind = EventKind::CrossX;
+        }
+        if let Some(s) = slab_exit_time(y, vy, grid.bounds[cy], grid.bounds[cy + 1]) {
+            if s < best {
+                best = s;
+                kind = EventKind::CrossY;
+            }
+        }
+        if d.next_kick < NEVER {
+            let s = d.next_kick - t;
+            if s < best {
+                best = s.max(0.0);
+                kind = EventKind::Kick;
+            }
+        }
+        let start = grid.obstacle_start[cell] as usize;
+        let end = grid.obstacle_start[cell + 1] as usize;
+        for &k in &grid.obstacles[start..end] {
+            let o = &self.intruders[k as usize];
+            let dx = minimum_image(o.center[0] - x, self.box_side);
+            let dy = minimum_image(o.center[1] - y, self.box_side);
+            if let Some(s) = contact_time([dx, dy], [-vx, -vy], o.contact) {
+                if s < best {
+                    best = s;
+                    kind = EventKind::Intruder;
+                    partner = k;
+                }
+            }
+        }
+        let l = self.box_side;
+        let contact = self.contact;
+        let mut best_disk = NEVER;
+        let mut best_partner = NO_PARTNER;
+        for oy in 0..3usize {
+            let (ny, sy) = match (cy + oy).checked_sub(1) {
+                None => (n - 1, -l),
+                Some(v) if v == n => (0, l),
+                Some(v) => (v, 0.0),
+            };
+            let row = ny * n;
+            for ox in 0..3usize {
+                let (nx, sx) = match (cx + ox).checked_sub(1) {
+                    None => (n - 1, -l),
+                    Some(v) if v == n => (0, l),
+                    Some(v) => (v, 0.0),
+                };
+                for &j in grid.members(row + nx) {
+                    if j as usize == i {
+                        continue;
+                    }
+                    let e = &self.disks[j as usize];
+                    let dtj = t - e.time;
+                    let dr = [e.x + e.vx * dtj + sx - x, e.y + e.vy * dtj + sy - y];
+                    let dv = [e.vx - vx, e.vy - vy];
+                    if let Some(s) = contact_time(dr, dv, contact) {
+                        if s < best_disk {
+                            best_disk = s;
+                            best_partner = j;
+                        }
+                    }
+                }
+            }
+        }
+        if best_disk < best {
+            best = best_disk;
+            kind = EventKind::Disk;
+            partner = best_partner;
+        }
+        let partner_counter = if kind == EventKind::Disk {
+            self.disks[partner as usize].counter
+        } else {
+            0
+        };
+        Event {
+            time: if best == NEVER { NEVER } else { t + best },
+            kind,
+            partner,
+            partner_counter,
+        }
+    }
+
+    #[inline(always)]
+    fn repredict(&mut self, i: usize) {
+        let e = self.predict(i);
+        self.events[i] = e;
+        self.queue.update(i, e.time);
+    }
+
+    #[inline(always)]
+    fn stream(&mut self, i: usize) {
+        let t = self.time;
+        let d = &mut self.disks[i];
+        let dt = t - d.time;
+        d.x += d.vx * dt;
+        d.y += d.vy * dt;
+        d.time = t;
+    }
+
+    /// Time of the next event (per-disk or global).
+    pub fn next_event_time(&self) -> f64 {
+        let top = self.queue.top().map(|e| e.0).unwrap_or(NEVER);
+        top.min(self.next_global_kick)
+    }
+
+    /// Process events until `disk_collisions` reaches `target` or the time would pass `time_limit`
+    /// (whichever first; the state is then at the time of the last event processed, or at `time_limit`).
+    pub fn run_until(&mut self, target_disk_collisions: u64, time_limit: f64) {
+        while self.counters.disk_collisions < target_disk_collisions {
+            let (t, i) = match self.queue.top() {
+                Some(e) => e,
+                None => return,
+            };
+            if self.next_global_kick <= t {
+                if self.next_global_kick > time_limit {
+                    self.time = time_limit;
+                    return;
+                }
+                self.time = self.next_global_kick;
+                self.global_kick();
+                continue;
+            }
+            if t > time_limit {
+                self.time = time_limit;
+                return;
+            }
+            self.time = t;
+            self.process(i as usize);
+        }
+    }
+
+    #[inline]
+    fn process(&mut self, i: usize) {
+        let event = self.events[i];
+        match event.kind {
+            EventKind::Disk => {
+                let j = event.partner as usize;
+                if self.disks[j].counter != event.partner_counter {
+                    self.counters.stale_events += 1;
+                    self.repredict(i);
+                } else {
+                    self.collide_disks(i, j);
+                }
+            }
+            EventKind::Intruder => self.collide_intruder(i, event.partner as usize),
+            EventKind::CrossX | EventKind::CrossY => self.cross(i, event.kind),
+            EventKind::Kick => self.kick_pair(i),
+            EventKind::Idle => self.repredict(i),
+        }
+    }
+
+    fn collide_disks(&mut self, i: usize, j: usize) {
+        self.stream(i);
+        self.stream(j);
+        let t = self.time;
+        let (a, b) = (self.disks[i], self.disks[j]);
+        let dr = [
+            minimum_image(b.x - a.x, self.box_side),
+            minimum_image(b.y - a.y, self.box_side),
+        ];
+        let dv = [b.vx - a.vx, b.vy - a.vy];
+        let restitution = if t - a.last_collision < self.collapse_time
+            || t - b.last_collision < self.collapse_time
+        {
+            if self.restitution < 1.0 {
+                self.counters.guard_firings += 1;
+            }
+            1.0
+        } else {
+            self.restitution
+        };
+        if let Some(out) = collision::disk_disk(dr, dv, restitution, self.disk_mass) {
+            let di = &mut self.disks[i];
+            di.vx += out.delta_v[0];
+            di.vy += out.delta_v[1];
+            let dj = &mut self.disks[j];
+            dj.vx -= out.delta_v[0];
+            dj.vy -= out.delta_v[1];
+            self.virial += out.impulse * (dr[0] * dr[0] + dr[1] * dr[1]).sqrt();
+        }
+        self.counters.disk_collisions += 1;
+        for k in [i, j] {
+            let d = &mut self.disks[k];
+            d.counter = d.counter.wrapping_add(1);
+            d.last_collision = t;
+        }
+        self.repredict(i);
+        self.repredict(j);
+    }
+
+    fn collide_intruder(&mut self, i: usize, k: usize) {
+        self.stream(i);
+        let t = self.time;
+        let d = self.disks[i];
+        let o = self.intruders[k];
+        let dr = [
+            minimum_image(o.center[0] - d.x, self.box_side),
+            minimum_image(o.center[1] - d.y, self.box_side),
+        ];
+        let restitution = if t - d.last_collision < self.collapse_time {
+            if self.wall_restitution < 1.0 {
+                self.counters.guard_firings += 1;
+            }
+            1.0
+        } else {
+            self.wall_restitution
+        };
+        if let Some(dv) = collision::disk_intruder(dr, [d.vx, d.vy], restitution) {
+            let m = self.disk_mass;
+            self.intruder_impulse[k][0] -= m * dv[0];
+            self.intruder_impulse[k][1] -= m * dv[1];
+            let d = &mut self.disks[i];
+            d.vx += dv[0];
+            d.vy += dv[1];
+        }
+        self.counters.intruder_collisions += 1;
+        let d = &mut self.disks[i];
+        d.counter = d.counter.wrapping_add(1);
+        d.last_collision = t;
+        self.repredict(i);
+    }
+
+    fn cross(&mut self, i: usize, kind: EventKind) {
+        self.stream(i);
+        let n = self.grid.per_side;
+        let l = self.box_side;
+        let d = &mut self.disks[i];
+        let old = d.cell as usize;
+        let (mut cx, mut cy) = (old % n, old / n);
+        if kind == EventKind::CrossX {
+            if d.vx > 0.0 {
+                cx += 1;
+                if cx == n {
+                    cx = 0;
+                    d.x -= l;
+                }
+            } else if cx == 0 {
+                cx = n - 1;
+                d.x += l;
+            } else {
+                cx -= 1;
+            }
+        } else if d.vy > 0.0 {
+            cy += 1;
+            if cy == n {
+                cy = 0;
+                d.y -= l;
+            }
+        } else if cy == 0 {
+            cy = n - 1;
+            d.y += l;
+        } else {
+            cy -= 1;
+        }
+        let new = cy * n + cx;
+        d.cell = new as u32;
+        self.grid.remove(old, i as u32);
+        self.grid.insert(new, i as u32);
+        self.counters.cell_crossings += 1;
+        self.repredict(i);
+    }
+
+    /// Paired kick: `+Delta` on disk `i`, `-Delta` on a uniformly drawn other disk, `Delta` Gaussian with
+    /// variance `xi^2/lambda` per component (module docs of [`crate::md`]).
+    fn kick_pair(&mut self, i: usize) {
+        let n = self.disks.len();
+        let mut j = self.rng.random_range(0..n - 1);
+        if j >= i {
+            j += 1;
+        }
+        let sd = self.driving_strength / self.kick_rate.sqrt();
+        let a: f64 = self.rng.sample(StandardNormal);
+        let b: f64 = self.rng.sample(StandardNormal);
+        let delta = [sd * a, sd * b];
+        self.stream(i);
+        self.stream(j);
+        let period = 2.0 / self.kick_rate;
+        {
+            let d = &mut self.disks[i];
+            d.vx += delta[0];
+            d.vy += delta[1];
+            d.counter = d.counter.wrapping_add(1);
+            d.next_kick += period;
+        }
+        {
+            let d = &mut self.disks[j];
+            d.vx -= delta[0];
+            d.vy -= delta[1];
+            d.counter = d.counter.wrapping_add(1);
+        }
+        self.counters.kicks += 1;
+        self.repredict(i);
+        self.repredict(j);
+    }
+
+    /// Global kick of all disks (variance `xi^2 dt_k` per component, mean removed), then re-predict all.
+    fn global_kick(&mut self) {
+        self.synchronise();
+        let n = self.disks.len();
+        let dt = 1.0 / self.kick_rate;
+        let sd = self.driving_strength * dt.sqrt() * (n as f64 / (n as f64 - 1.0)).sqrt();
+        let mut deltas = Vec::with_capacity(n);
+        let mut mean = [0.0; 2];
+        for _ in 0..n {
+            let a: f64 = self.rng.sample(StandardNormal);
+            let b: f64 = self.rng.sample(StandardNormal);
+            mean[0] += sd * a;
+            mean[1] += sd * b;
+            deltas.push([sd * a, sd * b]);
+        }
+        mean[0] /= n as f64;
+        mean[1] /= n as f64;
+        for (d, delta) in self.disks.iter_mut().zip(&deltas) {
+            d.vx += delta[0] - mean[0];
+            d.vy += delta[1] - mean[1];
+            d.counter = d.counter.wrapping_add(1);
+        }
+        self.counters.kicks += n as u64;
+        self.next_global_kick += dt;
+        self.rebuild_events();
+    }
+
+    /// Check the invariants: every disk inside the box and inside its cell, no disk-disk or disk-intruder
+    /// overlap (relative tolerance 1e-9 of the contact distance), the queue a consistent heap holding one entry
+    /// per disk equal to its stored event, no event in the past, and no collision missed: a fresh prediction of
+    /// every disk is not earlier than the queue's next event.
+    ///
+    /// # Errors
+    /// [`Error::Numerical`] describing the first violation found.
+    pub fn validate_state(&self) -> Result<()> {
+        let fail = |m: String| Err(Error::numerical("md validate_state", m));
+        let l = self.box_side;
+        let tolerance = 1e-9 * self.contact;
+        let n = self.grid.per_side;
+        if self.queue.len() != self.disks.len() || self.events.len() != self.disks.len() {
+            return fail("queue does not hold one entry per disk".into());
+        }
+        if !self.queue.is_consistent() {
+            return fail("event queue is not a consistent heap".into());
+        }
+        let mut members = 0usize;
+        for c in 0..n * n {
+            for &m in self.grid.members(c) {
+                members += 1;
+                if self.disks[m as usize].cell as usize != c {
+                    return fail(format!("disk {m} listed in cell {c} but records another"));
+                }
+            }
+        }
+        if members != self.disks.len() {
+            return fail(format!(
+                "cell list holds {members} entries for {} disks",
+                self.disks.len()
+            ));
+        }
+        let top = self.next_event_time();
+        for i in 0..self.disks.len() {
+            let p = self.position_now(i);
+            let c = self.disks[i].cell as usize;
+            let (cx, cy) = (c % n, c / n);
+            let slack = 1e-9 * l;
+            if p[0] < self.grid.bounds[cx] - slack
+                || p[0] > self.grid.bounds[cx + 1] + slack
+                || p[1] < self.grid.bounds[cy] - slack
+                || p[1] > self.grid.bounds[cy + 1] + slack
+            {
+                return fail(format!(
+                    "disk {i} at ({}, {}) is outside its cell {c} or the box",
+                    p[0], p[1]
+                ));
+            }
+            for (k, o) in self.intruders.iter().enumerate() {
+                let dx = minimum_image(o.center[0] - p[0], l);
+                let dy = minimum_image(o.center[1] - p[1], l);
+                let dist = dx.hypot(dy);
+                if dist < o.contact - tolerance {
+                    return fail(format!(
+                        "disk {i} overlaps intruder {k}: distance {dist} < {}",
+                        o.contact
+                    ));
+                }
+            }
+            let e = self.events[i];
+            if self.queue.time_of(i) != e.time {
+                return fail(format!("queue time of disk {i} differs from its event"));
+            }
+            if e.time < self.time - 1e-9 * (1.0 + self.time.abs()) {
+                return fail(format!(
+                    "disk {i} has an event in the past ({} < {})",
+                    e.time, self.time
+                ));
+            }
+            let fresh = self.predict(i);
+            if fresh.time < top - 1e-9 * (1.0 + top.abs()) {
+                return fail(format!(
+                    "disk {i} has a missed event at {} before the next queued event {top}",
+                    fresh.time
+                ));
+            }
+        }
+        // Overlaps: all pairs through the cell stencil (complete, since cells are >= one diameter wide).
+        for i in 0..self.disks.len() {
+            let p = self.position_now(i);
+            for j in (i + 1)..self.disks.len() {
+                let q = self.position_now(j);
+                let dx = minimum_image(q[0] - p[0], l);
+                if dx.abs() >= self.contact {
+                    continue;
+                }
+                let dy = minimum_image(q[1] - p[1], l);
+                let dist = dx.hypot(dy);
+                if dist < self.contact - tolerance {
+                    return fail(format!(
+                        "disks {i} and {j} overlap: distance {dist} < {}",
+                        self.contact
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}

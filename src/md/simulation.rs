@@ -1,0 +1,526 @@
+//! The measurement driver: warm-up, intervals of `tau` collisions per disk, observers, results, checkpoints.
+//!
+//! ```no_run
+//! use grancasimir::{md::{MdSettings, Simulation}, Configuration, StatePoint};
+//! let point = StatePoint::new(0.24, 0.8)?;
+//! let geometry = Configuration::reference_pair(200.0, 10.0, 30.0)?;
+//! let mut sim = Simulation::new(&point, &geometry, &MdSettings::default(), 1)?;
+//! sim.warm_up();
+//! sim.run_intervals(10, |record| println!("{:?}", record.force));
+//! let results = sim.results();
+//! println!("F_x on A = {} +- {}", results.forces[0].force_x.mean, results.forces[0].force_x.standard_error);
+//! # Ok::<(), grancasimir::Error>(())
+//! ```
+//!
+//! # Measured quantities (units: `T_0`, `r`, `m`; time `r sqrt(m/T_0)`)
+//! * Force on intruder `k` in one interval: the momentum given to it by disk collisions during the interval
+//!   divided by the interval's duration, in `T_0/r` (and in `T_s/r` with the interval's own temperature).
+//! * `T_s`: kinetic temperature `sum m v^2/(2N)` averaged over the samples of the interval.
+//! * Collision frequency per disk: `2 C/(N Delta t)` with `C` the disk-disk collisions of the interval.
+//! * Pressure (collisional virial, 2D): `P = [N T + sum_coll |r_ij| J_ij / (2 Delta t)] / A_free`, with
+//!   `J_ij` the impulse of a disk-disk collision; intruder collisions are not included. In `T_0/r^2`.
+//! * Warm-up (discarded): `warmup` collisions per disk, then steps of 20 collisions per disk until two successive
+//!   steps have mean temperatures within 3 % (at most 10 steps).
+
+use super::engine::{Engine, EngineCounters};
+use super::observers::StructureAccumulator;
+use super::statistics::{ForceStatistics, SeriesStatistics};
+use super::MdSettings;
+use crate::error::{Error, Result};
+use crate::geometry::Configuration;
+use crate::state_point::StatePoint;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// One measurement interval.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IntervalRecord {
+    /// Interval number, from 0.
+    pub index: usize,
+    /// Start time (time).
+    pub start_time: f64,
+    /// Duration (time).
+    pub duration: f64,
+    /// Disk-disk collisions in the interval.
+    pub collisions: u64,
+    /// Force `[F_x, F_y]` on every intruder, in `T_0/r`.
+    pub force: Vec<[f64; 2]>,
+    /// Mean kinetic temperature over the interval's samples, `T_s/T_0`.
+    pub temperature: f64,
+    /// Collision frequency per disk (1/time).
+    pub collision_frequency: f64,
+    /// Collisional-virial pressure, `T_0/r^2`.
+    pub pressure: f64,
+    /// Collapse-guard firings in the interval.
+    pub guard_firings: u64,
+}
+
+/// Structure factors, binned by `|k|` (docs/theory.md section 1.3; estimators in [`super::observers`]).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct StructureFactors {
+    /// Wavenumbers `|k|` (1/r).
+    pub k: Vec<f64>,
+    /// `S_nn` (1/area).
+    pub density_density: Vec<f64>,
+    /// `S_nT` (temperature).
+    pub density_temperature: Vec<f64>,
+    /// `S_TT` (temperature^2 area).
+    pub temperature_temperature: Vec<f64>,
+    /// `S_par` (temperature).
+    pub longitudinal: Vec<f64>,
+    /// `S_perp` (temperature).
+    pub transverse: Vec<f64>,
+    /// Number of configurations averaged.
+    pub samples: u64,
+}
+
+/// Everything a run measured, with error bars.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    /// Number of disks `N`.
+    pub disks: usize,
+    /// Packing fraction over the free area.
+    pub packing_fraction: f64,
+    /// Disk-disk restitution.
+    pub restitution: f64,
+    /// Box side `L` (r).
+    pub box_side: f64,
+    /// Mean-field temperature `T_0` (energy).
+    pub mean_field_temperature: f64,
+    /// Enskog collision frequency at `T_0` (1/time).
+    pub enskog_collision_frequency: f64,
+    /// Number of intervals.
+    pub intervals: usize,
+    /// Interval length in collisions per disk.
+    pub tau: f64,
+    /// Warm-up discarded, in collisions per disk.
+    pub warmup_collisions_per_disk: f64,
+    /// Per-intruder force statistics in `T_0/r`.
+    pub forces: Vec<ForceStatistics>,
+    /// Per-intruder force statistics in `T_s/r` (each interval scaled by its own temperature).
+    pub forces_thermal: Vec<ForceStatistics>,
+    /// `T_s/T_0`.
+    pub temperature_ratio: SeriesStatistics,
+    /// Collision frequency per disk (1/time).
+    pub collision_frequency: SeriesStatistics,
+    /// Collisional-virial pressure (`T_0/r^2`).
+    pub pressure: SeriesStatistics,
+    /// Collapse-guard firings in the intervals.
+    pub guard_firings: u64,
+    /// Disk-disk collisions in the intervals.
+    pub collisions: u64,
+    /// Structure factors.
+    pub structure: StructureFactors,
+    /// Seeds of the runs combined.
+    pub seeds: Vec<u64>,
+}
+
+/// When an adaptive run stops. Every present criterion is checked after each interval (after at least
+/// `min_intervals`); `max_intervals` always applies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopRule {
+    /// Never stop before this many intervals.
+    pub min_intervals: usize,
+    /// Always stop at this many intervals.
+    pub max_intervals: usize,
+    /// Stop when the sign of `F_x` on every intruder is resolved at this many standard errors.
+    pub resolve_sign_at: Option<f64>,
+    /// Stop when the standard error of every `F_x` is below this (`T_0/r`).
+    pub target_error: Option<f64>,
+    /// Stop when this much wall time has been spent in the call.
+    pub time_budget: Option<Duration>,
+}
+
+/// Why an adaptive run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// `max_intervals` reached.
+    MaxIntervals,
+    /// The signs were resolved.
+    SignResolved,
+    /// The target error was reached.
+    TargetError,
+    /// The time budget ran out.
+    TimeBudget,
+}
+
+/// A complete, checkpointable MD run: engine state, RNG state, and everything measured so far.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Simulation {
+    engine: Engine,
+    settings: MdSettings,
+    seed: u64,
+    packing_fraction: f64,
+    restitution: f64,
+    mean_field_temperature: f64,
+    enskog_collision_frequency: f64,
+    free_area: f64,
+    intruder_names: Vec<String>,
+    warmup_collisions_per_disk: Option<f64>,
+    records: Vec<IntervalRecord>,
+    structure: StructureAccumulator,
+}
+
+impl Simulation {
+    /// A new run (see [`Engine::new`] for the initial state).
+    ///
+    /// # Errors
+    /// Invalid settings or an impossible initial placement.
+    pub fn new(
+        point: &StatePoint,
+        configuration: &Configuration,
+        settings: &MdSettings,
+        seed: u64,
+    ) -> Result<Self> {
+        let engine = Engine::new(point, configuration, settings, seed)?;
+        let t0 = point.mean_field_temperature();
+        Ok(Simulation {
+            engine,
+            settings: settings.clone(),
+            seed,
+            packing_fraction: point.packing_fraction(),
+            restitution: point.restitution(),
+            mean_field_temperature: t0,
+            enskog_collision_frequency: point.enskog_collision_frequency(t0),
+            free_area: configuration.free_area(),
+            intruder_names: configuration
+                .intruders()
+                .iter()
+                .map(|k| k.name.clone())
+                .collect(),
+            warmup_collisions_per_disk: None,
+            records: Vec::new(),
+            structure: StructureAccumulator::new(settings.max_mode),
+        })
+    }
+
+    /// The engine (read-only).
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+    /// The engine (mutable; e.g. [`Engine::disable_driving`]).
+    pub fn engine_mut(&mut self) -> &mut Engine {
+        &mut self.engine
+    }
+    /// The settings.
+    pub fn settings(&self) -> &MdSettings {
+        &self.settings
+    }
+    /// The seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// Intruder names in input order.
+    pub fn intruder_names(&self) -> &[String] {
+        &self.intruder_names
+    }
+    /// The intervals measured so far.
+    pub fn records(&self) -> &[IntervalRecord] {
+        &self.records
+    }
+    /// True once the warm-up is done.
+    pub fn is_warmed_up(&self) -> bool {
+        self.warmup_collisions_per_disk.is_some()
+    }
+
+    fn collisions_for(&self, per_disk: f64) -> u64 {
+        (per_disk * self.engine.disk_count() as f64 / 2.0).round() as u64
+    }
+
+    /// Run the warm-up (module docs) unless done; returns the collisions per disk it took.
+    pub fn warm_up(&mut self) -> f64 {
+        if let Some(w) = self.warmup_collisions_per_disk {
+            return w;
+        }
+        let start = self.engine.counters().disk_collisions;
+        let target = start + self.collisions_for(self.settings.warmup);
+        self.engine.run_until(target, f64::MAX);
+        let step = self.collisions_for(20.0).max(1);
+        let mut previous = self.mean_temperature_over(step);
+        for _ in 0..10 {
+            let current = self.mean_temperature_over(step);
+            let settled = (current - previous).abs() <= 0.03 * current.abs();
+            previous = current;
+            if settled {
+                break;
+            }
+        }
+        self.engine.resort_by_cell();
+        let done = 2.0 * (self.engine.counters().disk_collisions - start) as f64
+            / self.engine.disk_count() as f64;
+        self.warmup_collisions_per_disk = Some(done);
+        done
+    }
+
+    fn mean_temperature_over(&mut self, collisions: u64) -> f64 {
+        let start = self.engine.counters().disk_collisions;
+        let mut sum = 0.0;
+        for s in 1..=4u64 {
+            self.engine.run_until(start + collisions * s / 4, f64::MAX);
+            sum += self.engine.temperature();
+        }
+        sum / 4.0
+    }
+
+    /// Run one interval of `tau` collisions per disk, with the structure-factor samples, and record it.
+    pub fn run_interval(&mut self) -> &IntervalRecord {
+        if !self.is_warmed_up() {
+            self.warm_up();
+        }
+        let n = self.engine.disk_count();
+        let t0 = self.engine.time();
+        let impulse0: Vec<[f64; 2]> = self.engine.intruder_impulses().to_vec();
+        let virial0 = self.engine.virial();
+        let counters0: EngineCounters = self.engine.counters();
+        let total = self.collisions_for(self.settings.tau).max(1);
+        let samples = self.settings.samples.max(1) as u64;
+        let mut temperature = 0.0;
+        for s in 1..=samples {
+            self.engine
+                .run_until(counters0.disk_collisions + total * s / samples, f64::MAX);
+            temperature += self.engine.temperature();
+            if self.settings.samples > 0 {
+                let config = self.engine.positions_and_velocities();
+                self.structure.sample(
+                    &config,
+                    self.engine.box_side(),
+                    self.free_area,
+                    self.engine.disk_mass(),
+                );
+            }
+        }
+        temperature /= samples as f64;
+        let duration = self.engine.time() - t0;
+        let counters = self.engine.counters();
+        let unit_force = self.mean_field_temperature / self.engine.disk_radius();
+        let force: Vec<[f64; 2]> = self
+            .engine
+            .intruder_impulses()
+            .iter()
+            .zip(&impulse0)
+            .map(|(a, b)| {
+                [
+                    (a[0] - b[0]) / duration / unit_force,
+                    (a[1] - b[1]) / duration / unit_force,
+                ]
+            })
+            .collect();
+        let collisions = counters.disk_collisions - counters0.disk_collisions;
+        let r = self.engine.disk_radius();
+        let pressure = (n as f64 * temperature
+            + (self.engine.virial() - virial0) / (2.0 * duration))
+            / self.free_area
+            / (self.mean_field_temperature / (r * r));
+        let record = IntervalRecord {
+            index: self.records.len(),
+            start_time: t0,
+            duration,
+            collisions,
+            force,
+            temperature: temperature / self.mean_field_temperature,
+            collision_frequency: 2.0 * collisions as f64 / (n as f64 * duration),
+            pressure,
+            guard_firings: counters.guard_firings - counters0.guard_firings,
+        };
+        self.engine.resort_by_cell();
+        self.records.push(record);
+        self.records.last().expect("just pushed")
+    }
+
+    /// Run `count` intervals, calling `each` after every one (e.g. to write a CSV row or a checkpoint).
+    pub fn run_intervals(&mut self, count: usize, mut each: impl FnMut(&IntervalRecord)) {
+        for _ in 0..count {
+            let r = self.run_interval();
+            each(r);
+        }
+    }
+
+    /// Run intervals until `rule` says stop; returns why.
+    pub fn run_adaptive(
+        &mut self,
+        rule: StopRule,
+        mut each: impl FnMut(&IntervalRecord),
+    ) -> StopReason {
+        let started = Instant::now();
+        let mut done = 0usize;
+        loop {
+            if done >= rule.max_intervals {
+                return StopReason::MaxIntervals;
+            }
+            let r = self.run_interval();
+            each(r);
+            done += 1;
+            if done < rule.min_intervals {
+                continue;
+            }
+            let results = self.results();
+            if let Some(z) = rule.resolve_sign_at {
+                if results.forces.iter().all(|f| {
+                    f.force_x.standard_error > 0.0
+                        && f.force_x.mean.abs() > z * f.force_x.standard_error
+                }) {
+                    return StopReason::SignResolved;
+                }
+            }
+            if let Some(e) = rule.target_error {
+                if results
+                    .forces
+                    .iter()
+                    .all(|f| f.force_x.standard_error > 0.0 && f.force_x.standard_error < e)
+                {
+                    return StopReason::TargetError;
+                }
+            }
+            if let Some(b) = rule.time_budget {
+                if started.elapsed() >= b {
+                    return StopReason::TimeBudget;
+                }
+            }
+        }
+    }
+
+    /// Statistics of everything measured so far.
+    pub fn results(&self) -> Results {
+        let records = &self.records;
+        let stats = |f: &dyn Fn(&IntervalRecord) -> f64| {
+            SeriesStatistics::of(&records.iter().map(f).collect::<Vec<f64>>())
+        };
+        let forces = self
+            .intruder_names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| ForceStatistics {
+                name: name.clone(),
+                force_x: stats(&|r| r.force[k][0]),
+                force_y: stats(&|r| r.force[k][1]),
+            })
+            .collect();
+        let forces_thermal = self
+            .intruder_names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| ForceStatistics {
+                name: name.clone(),
+                force_x: stats(&|r| r.force[k][0] / r.temperature),
+                force_y: stats(&|r| r.force[k][1] / r.temperature),
+            })
+            .collect();
+        let (k, values) = self.structure.averages(self.engine.box_side());
+        let column = |c: usize| values.iter().map(|v| v[c]).collect::<Vec<f64>>();
+        Results {
+            disks: self.engine.disk_count(),
+            packing_fraction: self.packing_fraction,
+            restitution: self.restitution,
+            box_side: self.engine.box_side(),
+            mean_field_temperature: self.mean_field_temperature,
+            enskog_collision_frequency: self.enskog_collision_frequency,
+            intervals: records.len(),
+            tau: self.settings.tau,
+            warmup_collisions_per_disk: self.warmup_collisions_per_disk.unwrap_or(0.0),
+            forces,
+            forces_thermal,
+            temperature_ratio: stats(&|r| r.temperature),
+            collision_frequency: stats(&|r| r.collision_frequency),
+            pressure: stats(&|r| r.pressure),
+            guard_firings: records.iter().map(|r| r.guard_firings).sum(),
+            collisions: records.iter().map(|r| r.collisions).sum(),
+            structure: StructureFactors {
+                k,
+                density_density: column(0),
+                density_temperature: column(1),
+                temperature_temperature: column(2),
+                longitudinal: column(3),
+                transverse: column(4),
+                samples: self.structure.samples(),
+            },
+            seeds: vec![self.seed],
+        }
+    }
+
+    /// Write the complete state as JSON (exact float round trip), atomically (temporary file, then rename).
+    ///
+    /// # Errors
+    /// [`Error::Io`] if the file cannot be written.
+    pub fn save_checkpoint(&self, path: &std::path::Path) -> Result<()> {
+        crate::io::checkpoint::save_json(path, self)
+    }
+
+    /// Read a checkpoint written by [`Simulation::save_checkpoint`] and check it.
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] if the file is missing, unreadable, not a checkpoint, or fails `validate_state`.
+    pub fn load_checkpoint(path: &std::path::Path) -> Result<Self> {
+        let sim: Simulation = crate::io::checkpoint::load_json(path)?;
+        sim.engine.validate_state().map_err(|e| Error::Checkpoint {
+            path: path.to_path_buf(),
+            message: format!("state in the checkpoint is invalid: {e}"),
+        })?;
+        Ok(sim)
+    }
+}
+
+impl Results {
+    /// Combine independent replicas (same state point, different seeds): series statistics combined with
+    /// [`SeriesStatistics::combine`], structure factors averaged with equal weights per sample.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for an empty list or replicas with different intruders.
+    pub fn combine(parts: &[Results]) -> Result<Results> {
+        let first = parts
+            .first()
+            .ok_or_else(|| Error::invalid("replicas", "no results to combine"))?;
+        if parts.iter().any(|p| p.forces.len() != first.forces.len()) {
+            return Err(Error::invalid(
+                "replicas",
+                "replicas have different intruders",
+            ));
+        }
+        let combine_forces = |get: &dyn Fn(&Results) -> &Vec<ForceStatistics>| {
+            (0..first.forces.len())
+                .map(|k| ForceStatistics {
+                    name: get(first)[k].name.clone(),
+                    force_x: SeriesStatistics::combine(
+                        &parts.iter().map(|p| get(p)[k].force_x).collect::<Vec<_>>(),
+                    ),
+                    force_y: SeriesStatistics::combine(
+                        &parts.iter().map(|p| get(p)[k].force_y).collect::<Vec<_>>(),
+                    ),
+                })
+                .collect::<Vec<_>>()
+        };
+        let series = |get: &dyn Fn(&Results) -> SeriesStatistics| {
+            SeriesStatistics::combine(&parts.iter().map(get).collect::<Vec<_>>())
+        };
+        let total_samples: u64 = parts.iter().map(|p| p.structure.samples).sum();
+        let average = |get: &dyn Fn(&StructureFactors) -> &Vec<f64>| {
+            let mut out = vec![0.0; get(&first.structure).len()];
+            for p in parts {
+                for (o, v) in out.iter_mut().zip(get(&p.structure)) {
+                    *o += v * p.structure.samples as f64 / total_samples.max(1) as f64;
+                }
+            }
+            out
+        };
+        Ok(Results {
+            intervals: parts.iter().map(|p| p.intervals).sum(),
+            forces: combine_forces(&|p| &p.forces),
+            forces_thermal: combine_forces(&|p| &p.forces_thermal),
+            temperature_ratio: series(&|p| p.temperature_ratio),
+            collision_frequency: series(&|p| p.collision_frequency),
+            pressure: series(&|p| p.pressure),
+            guard_firings: parts.iter().map(|p| p.guard_firings).sum(),
+            collisions: parts.iter().map(|p| p.collisions).sum(),
+            structure: StructureFactors {
+                k: first.structure.k.clone(),
+                density_density: average(&|s| &s.density_density),
+                density_temperature: average(&|s| &s.density_temperature),
+                temperature_temperature: average(&|s| &s.temperature_temperature),
+                longitudinal: average(&|s| &s.longitudinal),
+                transverse: average(&|s| &s.transverse),
+                samples: total_samples,
+            },
+            seeds: parts.iter().flat_map(|p| p.seeds.clone()).collect(),
+            ..first.clone()
+        })
+    }
+}
