@@ -6,7 +6,7 @@
 //! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
 //! utime + stime from /proc/thread-self/stat (clock ticks of 1/100 s); on systems without it, wall time.
 
-use crate::md::{MdSettings, Simulation};
+use crate::md::{KickSchedule, MdSettings, Simulation};
 use crate::{Configuration, StatePoint};
 
 /// Arguments of `grancasimir bench`.
@@ -30,6 +30,12 @@ pub struct Args {
     /// Cell width in r.
     #[arg(long, default_value_t = 2.0)]
     pub cell_width: f64,
+    /// Kick schedule.
+    #[arg(long, value_enum, default_value_t = KickSchedule::PerDisk)]
+    pub schedule: KickSchedule,
+    /// Print the event counts to stderr.
+    #[arg(long)]
+    pub verbose: bool,
 }
 
 /// CPU seconds used by this thread so far.
@@ -66,6 +72,7 @@ pub fn time_system(
     settings: &MdSettings,
     warm: f64,
     timed: f64,
+    verbose: bool,
 ) -> anyhow::Result<Row> {
     let point = StatePoint::new(phi, 0.8)?;
     let geometry = Configuration::reference_pair(box_side, 10.0, 30.0)?;
@@ -80,6 +87,10 @@ pub fn time_system(
     let wall = std::time::Instant::now();
     let cpu0 = thread_cpu_seconds();
     engine.run_until(target, f64::MAX);
+    let c = engine.counters();
+    if verbose {
+        eprintln!("# n={n} counters per disk-disk collision: {:?}", c);
+    }
     let cpu = match (cpu0, thread_cpu_seconds()) {
         (Some(a), Some(b)) => b - a,
         _ => wall.elapsed().as_secs_f64(),
@@ -104,6 +115,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = MdSettings {
         kick_rate: args.kick_rate,
         cell_width: args.cell_width,
+        schedule: args.schedule,
         samples: 0,
         ..MdSettings::default()
     };
@@ -125,7 +137,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for (phi, l) in systems {
         let mut rows = Vec::new();
         for _ in 0..args.repeat.max(1) {
-            rows.push(time_system(phi, l, &settings, warm, timed)?);
+            rows.push(time_system(phi, l, &settings, warm, timed, args.verbose)?);
         }
         rows.sort_by(|a, b| {
             (a.collisions as f64 / a.cpu_seconds).total_cmp(&(b.collisions as f64 / b.cpu_seconds))

@@ -14,7 +14,7 @@
 
 use super::collision;
 use super::initial;
-use super::prediction::{contact_time, slab_exit_time};
+use super::prediction::{contact_time, contact_time_branchless, slab_exit_time};
 use super::scheduler::EventQueue;
 use super::{KickSchedule, MdSettings};
 use crate::error::{Error, Result};
@@ -32,6 +32,7 @@ const NO_PARTNER: u32 = u32::MAX;
 
 /// One small disk with its delayed state.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[repr(align(64))]
 pub struct Disk {
     /// Position x at the disk's own time (length).
     pub x: f64,
@@ -49,8 +50,10 @@ pub struct Disk {
     pub next_kick: f64,
     /// Number of velocity changes so far (lazy event invalidation).
     pub counter: u32,
-    /// Cell index.
-    pub cell: u32,
+    /// Cell column.
+    pub cell_x: u16,
+    /// Cell row.
+    pub cell_y: u16,
 }
 
 /// Kinds of per-disk event.
@@ -81,6 +84,13 @@ pub struct Event {
     pub partner: u32,
     /// The partner disk's counter at prediction time.
     pub partner_counter: u32,
+    /// The earliest disk-disk collision found by the last stencil scan (absolute time, [`NEVER`] if none),
+    /// kept when another event (a cell crossing) comes first, so that a crossing only scans the new cells.
+    pub candidate_time: f64,
+    /// Partner of the candidate collision.
+    pub candidate_partner: u32,
+    /// Counter of the candidate partner at prediction time.
+    pub candidate_counter: u32,
 }
 
 /// The cell list: a square grid of cells at least one diameter wide, each with a fixed-capacity member list,
@@ -323,7 +333,8 @@ impl Engine {
                 last_collision: -NEVER,
                 next_kick: NEVER,
                 counter: 0,
-                cell: 0,
+                cell_x: 0,
+                cell_y: 0,
             })
             .collect();
         let driven = xi > 0.0;
@@ -418,6 +429,11 @@ impl Engine {
         self.virial
     }
 
+    #[inline(always)]
+    fn cell_index(&self, i: usize) -> usize {
+        self.disks[i].cell_y as usize * self.grid.per_side + self.disks[i].cell_x as usize
+    }
+
     /// Position of disk `i` at the current time.
     #[inline(always)]
     fn position_now(&self, i: usize) -> [f64; 2] {
@@ -505,7 +521,8 @@ impl Engine {
             d.y = y;
             d.time = self.time;
             let cell = self.grid.cell_of(x, y);
-            d.cell = cell as u32;
+            d.cell_x = (cell % self.grid.per_side) as u16;
+            d.cell_y = (cell / self.grid.per_side) as u16;
             self.grid.insert(cell, i as u32);
         }
     }
@@ -532,18 +549,32 @@ impl Engine {
     pub fn resort_by_cell(&mut self) {
         self.synchronise();
         let mut order: Vec<u32> = (0..self.disks.len() as u32).collect();
-        order.sort_by_key(|&i| (self.disks[i as usize].cell, i));
+        order.sort_by_key(|&i| (self.disks[i as usize].cell_y, self.disks[i as usize].cell_x, i));
         self.disks = order.iter().map(|&i| self.disks[i as usize]).collect();
         self.grid.clear();
         for i in 0..self.disks.len() {
-            self.grid.insert(self.disks[i].cell as usize, i as u32);
+            let cell = self.cell_index(i);
+            self.grid.insert(cell, i as u32);
         }
         self.rebuild_events();
     }
 
-    /// The next event of disk `i`, predicted from the current time (pure in the state).
+    /// The next event of disk `i`, predicted from the current time (pure in the state): full 3x3 stencil.
     #[inline]
     fn predict(&self, i: usize) -> Event {
+        self.predict_scan(i, [0, 1, 2], [0, 1, 2], None)
+    }
+
+    /// Prediction scanning the stencil columns `columns` and rows `rows` (offsets 0, 1, 2 for -1, 0, +1) and
+    /// taking the earlier of what it finds and a still-valid `candidate` `(time, partner, counter)`.
+    #[inline(always)]
+    fn predict_scan<const NX: usize, const NY: usize>(
+        &self,
+        i: usize,
+        columns: [usize; NX],
+        rows: [usize; NY],
+        candidate: Option<(f64, u32, u32)>,
+    ) -> Event {
         let t = self.time;
         let d = &self.disks[i];
         let dt0 = t - d.time;
@@ -552,8 +583,8 @@ impl Engine {
         let (vx, vy) = (d.vx, d.vy);
         let grid = &self.grid;
         let n = grid.per_side;
-        let cell = d.cell as usize;
-        let (cx, cy) = (cell % n, cell / n);
+        let (cx, cy) = (d.cell_x as usize, d.cell_y as usize);
+        let cell = cy * n + cx;
         let mut best = NEVER;
         let mut kind = EventKind::Idle;
         let mut partner = NO_PARTNER;
@@ -592,14 +623,14 @@ impl Engine {
         let contact = self.contact;
         let mut best_disk = NEVER;
         let mut best_partner = NO_PARTNER;
-        for oy in 0..3usize {
+        for oy in rows {
             let (ny, sy) = match (cy + oy).checked_sub(1) {
                 None => (n - 1, -l),
                 Some(v) if v == n => (0, l),
                 Some(v) => (v, 0.0),
             };
             let row = ny * n;
-            for ox in 0..3usize {
+            for ox in columns {
                 let (nx, sx) = match (cx + ox).checked_sub(1) {
                     None => (n - 1, -l),
                     Some(v) if v == n => (0, l),
@@ -613,30 +644,45 @@ impl Engine {
                     let dtj = t - e.time;
                     let dr = [e.x + e.vx * dtj + sx - x, e.y + e.vy * dtj + sy - y];
                     let dv = [e.vx - vx, e.vy - vy];
-                    if let Some(s) = contact_time(dr, dv, contact) {
-                        if s < best_disk {
-                            best_disk = s;
-                            best_partner = j;
-                        }
+                    let s = contact_time_branchless(dr, dv, contact);
+                    if s < best_disk {
+                        best_disk = s;
+                        best_partner = j;
                     }
                 }
             }
         }
-        if best_disk < best {
-            best = best_disk;
+        let mut candidate_time = if best_disk == NEVER { NEVER } else { t + best_disk };
+        let mut candidate_counter = if best_partner == NO_PARTNER {
+            0
+        } else {
+            self.disks[best_partner as usize].counter
+        };
+        if let Some((ct, cp, cc)) = candidate {
+            if ct < candidate_time {
+                candidate_time = ct;
+                best_partner = cp;
+                candidate_counter = cc;
+            }
+        }
+        let mut time = if best == NEVER { NEVER } else { t + best };
+        if candidate_time < time {
+            time = candidate_time;
             kind = EventKind::Disk;
             partner = best_partner;
         }
-        let partner_counter = if kind == EventKind::Disk {
-            self.disks[partner as usize].counter
-        } else {
-            0
-        };
         Event {
-            time: if best == NEVER { NEVER } else { t + best },
+            time,
             kind,
             partner,
-            partner_counter,
+            partner_counter: if kind == EventKind::Disk {
+                candidate_counter
+            } else {
+                0
+            },
+            candidate_time,
+            candidate_partner: best_partner,
+            candidate_counter,
         }
     }
 
@@ -785,8 +831,13 @@ impl Engine {
         let n = self.grid.per_side;
         let l = self.box_side;
         let d = &mut self.disks[i];
-        let old = d.cell as usize;
-        let (mut cx, mut cy) = (old % n, old / n);
+        let (mut cx, mut cy) = (d.cell_x as usize, d.cell_y as usize);
+        let old = cy * n + cx;
+        let forward = if kind == EventKind::CrossX {
+            d.vx > 0.0
+        } else {
+            d.vy > 0.0
+        };
         if kind == EventKind::CrossX {
             if d.vx > 0.0 {
                 cx += 1;
@@ -813,11 +864,32 @@ impl Engine {
             cy -= 1;
         }
         let new = cy * n + cx;
-        d.cell = new as u32;
+        d.cell_x = cx as u16;
+        d.cell_y = cy as u16;
         self.grid.remove(old, i as u32);
         self.grid.insert(new, i as u32);
         self.counters.cell_crossings += 1;
-        self.repredict(i);
+        let event = self.events[i];
+        let valid = event.candidate_time < NEVER
+            && self.disks[event.candidate_partner as usize].counter == event.candidate_counter;
+        let e = if valid {
+            let candidate = Some((
+                event.candidate_time,
+                event.candidate_partner,
+                event.candidate_counter,
+            ));
+            // Only the three cells that entered the stencil.
+            match (kind, forward) {
+                (EventKind::CrossX, true) => self.predict_scan(i, [2], [0, 1, 2], candidate),
+                (EventKind::CrossX, false) => self.predict_scan(i, [0], [0, 1, 2], candidate),
+                (_, true) => self.predict_scan(i, [0, 1, 2], [2], candidate),
+                (_, false) => self.predict_scan(i, [0, 1, 2], [0], candidate),
+            }
+        } else {
+            self.predict(i)
+        };
+        self.events[i] = e;
+        self.queue.update(i, e.time);
     }
 
     /// Paired kick: `+Delta` on disk `i`, `-Delta` on a uniformly drawn other disk, `Delta` Gaussian with
@@ -902,7 +974,7 @@ impl Engine {
         for c in 0..n * n {
             for &m in self.grid.members(c) {
                 members += 1;
-                if self.disks[m as usize].cell as usize != c {
+                if self.cell_index(m as usize) != c {
                     return fail(format!("disk {m} listed in cell {c} but records another"));
                 }
             }
@@ -916,7 +988,7 @@ impl Engine {
         let top = self.next_event_time();
         for i in 0..self.disks.len() {
             let p = self.position_now(i);
-            let c = self.disks[i].cell as usize;
+            let c = self.cell_index(i);
             let (cx, cy) = (c % n, c / n);
             let slack = 1e-9 * l;
             if p[0] < self.grid.bounds[cx] - slack

@@ -28,6 +28,22 @@ pub fn contact_time(dr: [f64; 2], dv: [f64; 2], contact: f64) -> Option<f64> {
     Some(c / (discriminant.sqrt() - b))
 }
 
+/// [`contact_time`] without branches, for the inner loop: returns [`f64::MAX`] for "never". Same roots (the
+/// `c <= 0` case gives `c / (sqrt(disc) - b) <= 0`, clamped to 0).
+#[inline(always)]
+pub fn contact_time_branchless(dr: [f64; 2], dv: [f64; 2], contact: f64) -> f64 {
+    let b = dr[0] * dv[0] + dr[1] * dv[1];
+    let c = dr[0] * dr[0] + dr[1] * dr[1] - contact * contact;
+    let dv2 = dv[0] * dv[0] + dv[1] * dv[1];
+    let discriminant = b * b - dv2 * c;
+    let t = (c / (discriminant.max(0.0).sqrt() - b)).max(0.0);
+    if b < 0.0 && discriminant > 0.0 {
+        t
+    } else {
+        f64::MAX
+    }
+}
+
 /// Time until a disk of radius `r` at `position` with `velocity` touches an immobile intruder of radius `R`
 /// centred at `center` (the minimum image is the caller's job): [`contact_time`] with `dr = center - position`,
 /// `dv = -velocity`, contact `R + r`.
@@ -73,6 +89,23 @@ mod tests {
         let t = contact_time([10.0, 1.0], [-2.0, 0.0], 2.0).unwrap();
         assert!((t - (10.0 - 3f64.sqrt()) / 2.0).abs() < 1e-14);
         assert_eq!(contact_time([1.9, 0.0], [-1.0, 0.0], 2.0), Some(0.0));
+    }
+
+    #[test]
+    fn branchless_agrees() {
+        let cases = [
+            ([10.0, 0.0], [-2.0, 0.0]),
+            ([10.0, 0.0], [2.0, 0.0]),
+            ([10.0, 3.0], [-2.0, 0.0]),
+            ([10.0, 1.0], [-2.0, 0.0]),
+            ([1.9, 0.0], [-1.0, 0.0]),
+            ([1.9, 0.0], [1.0, 0.0]),
+            ([3.0, 0.0], [0.0, 0.0]),
+        ];
+        for (dr, dv) in cases {
+            let a = contact_time(dr, dv, 2.0).unwrap_or(f64::MAX);
+            assert_eq!(a, contact_time_branchless(dr, dv, 2.0), "{dr:?} {dv:?}");
+        }
     }
 
     #[test]

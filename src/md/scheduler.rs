@@ -1,10 +1,13 @@
-//! The event queue: an indexed binary min-heap holding exactly one entry (its next event time) per disk.
+//! The event queue: an indexed 4-ary min-heap holding exactly one entry (its next event time) per disk.
 //! It knows no geometry: entries are `(time, disk)`; [`EventQueue::update`] moves a disk's entry after a
 //! re-prediction. Ties are broken by disk index, so the order is deterministic.
 
 use serde::{Deserialize, Serialize};
 
-/// Indexed binary heap of `(time, disk)` with one entry per disk.
+/// Children per node (4: half the depth of a binary heap, one cache line of children).
+const ARITY: usize = 4;
+
+/// Indexed 4-ary heap of `(time, disk)` with one entry per disk.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct EventQueue {
     heap: Vec<(f64, u32)>,
@@ -32,7 +35,7 @@ impl EventQueue {
             queue.position[entry.1 as usize] = slot as u32;
         }
         if queue.heap.len() > 1 {
-            for slot in (0..queue.heap.len() / 2).rev() {
+            for slot in (0..queue.heap.len().div_ceil(ARITY)).rev() {
                 queue.sift_down(slot);
             }
         }
@@ -77,7 +80,7 @@ impl EventQueue {
     fn sift_up(&mut self, mut slot: usize) {
         let entry = self.heap[slot];
         while slot > 0 {
-            let parent = (slot - 1) / 2;
+            let parent = (slot - 1) / ARITY;
             let p = self.heap[parent];
             if !less(entry, p) {
                 break;
@@ -95,16 +98,20 @@ impl EventQueue {
         let n = self.heap.len();
         let entry = self.heap[slot];
         loop {
-            let left = 2 * slot + 1;
-            if left >= n {
+            let first = ARITY * slot + 1;
+            if first >= n {
                 break;
             }
-            let right = left + 1;
-            let mut child = left;
-            if right < n && less(self.heap[right], self.heap[left]) {
-                child = right;
+            let last = (first + ARITY).min(n);
+            let mut child = first;
+            let mut c = self.heap[first];
+            for k in first + 1..last {
+                let h = self.heap[k];
+                if less(h, c) {
+                    c = h;
+                    child = k;
+                }
             }
-            let c = self.heap[child];
             if !less(c, entry) {
                 break;
             }
@@ -125,7 +132,7 @@ impl EventQueue {
             if self.position[disk as usize] as usize != slot {
                 return false;
             }
-            if slot > 0 && less(self.heap[slot], self.heap[(slot - 1) / 2]) {
+            if slot > 0 && less(self.heap[slot], self.heap[(slot - 1) / ARITY]) {
                 return false;
             }
         }
