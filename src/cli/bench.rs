@@ -6,6 +6,7 @@
 //! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
 //! utime + stime from /proc/thread-self/stat (clock ticks of 1/100 s); on systems without it, wall time.
 
+use crate::md::scheduler::QueueKind;
 use crate::md::{KickSchedule, MdSettings, Simulation};
 use crate::{Configuration, StatePoint};
 
@@ -33,6 +34,9 @@ pub struct Args {
     /// Kick schedule.
     #[arg(long, value_enum, default_value_t = KickSchedule::PerDisk)]
     pub schedule: KickSchedule,
+    /// Event queue.
+    #[arg(long, value_enum, default_value_t = QueueKind::Calendar)]
+    pub queue: QueueKind,
     /// Print the event counts to stderr.
     #[arg(long)]
     pub verbose: bool,
@@ -116,6 +120,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         kick_rate: args.kick_rate,
         cell_width: args.cell_width,
         schedule: args.schedule,
+        queue: args.queue,
         samples: 0,
         ..MdSettings::default()
     };

@@ -15,7 +15,7 @@
 use super::collision;
 use super::initial;
 use super::prediction::{contact_time, contact_time_branchless, slab_exit_time};
-use super::scheduler::EventQueue;
+use super::scheduler::{QueueKind, Scheduler};
 use super::{KickSchedule, MdSettings};
 use crate::error::{Error, Result};
 use crate::geometry::{minimum_image, Configuration};
@@ -259,7 +259,8 @@ pub struct Engine {
     time: f64,
     disks: Vec<Disk>,
     events: Vec<Event>,
-    queue: EventQueue,
+    queue: Scheduler,
+    queue_kind: QueueKind,
     grid: Grid,
     rng: Xoshiro256PlusPlus,
     counters: EngineCounters,
@@ -367,7 +368,8 @@ impl Engine {
             time: 0.0,
             disks,
             events: Vec::new(),
-            queue: EventQueue::default(),
+            queue: Scheduler::default(),
+            queue_kind: settings.queue,
             grid,
             rng,
             counters: EngineCounters::default(),
@@ -531,7 +533,7 @@ impl Engine {
     fn rebuild_events(&mut self) {
         self.events = (0..self.disks.len()).map(|i| self.predict(i)).collect();
         let times: Vec<f64> = self.events.iter().map(|e| e.time).collect();
-        self.queue = EventQueue::build(&times);
+        self.queue = Scheduler::build(self.queue_kind, &times, self.time);
     }
 
     /// Stream every disk to the current time (no change of trajectories, so events stay valid).
@@ -549,7 +551,13 @@ impl Engine {
     pub fn resort_by_cell(&mut self) {
         self.synchronise();
         let mut order: Vec<u32> = (0..self.disks.len() as u32).collect();
-        order.sort_by_key(|&i| (self.disks[i as usize].cell_y, self.disks[i as usize].cell_x, i));
+        order.sort_by_key(|&i| {
+            (
+                self.disks[i as usize].cell_y,
+                self.disks[i as usize].cell_x,
+                i,
+            )
+        });
         self.disks = order.iter().map(|&i| self.disks[i as usize]).collect();
         self.grid.clear();
         for i in 0..self.disks.len() {
@@ -652,7 +660,11 @@ impl Engine {
                 }
             }
         }
-        let mut candidate_time = if best_disk == NEVER { NEVER } else { t + best_disk };
+        let mut candidate_time = if best_disk == NEVER {
+            NEVER
+        } else {
+            t + best_disk
+        };
         let mut candidate_counter = if best_partner == NO_PARTNER {
             0
         } else {
@@ -703,10 +715,9 @@ impl Engine {
         d.time = t;
     }
 
-    /// Time of the next event (per-disk or global).
+    /// Time of the next event (per-disk or global), by a full scan (for checks, not for the loop).
     pub fn next_event_time(&self) -> f64 {
-        let top = self.queue.top().map(|e| e.0).unwrap_or(NEVER);
-        top.min(self.next_global_kick)
+        self.queue.earliest_time().min(self.next_global_kick)
     }
 
     /// Process events until `disk_collisions` reaches `target` or the time would pass `time_limit`

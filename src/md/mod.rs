@@ -96,6 +96,8 @@ pub struct MdSettings {
     pub max_mode: usize,
     /// Smallest cell width of the cell list, in `r` (default 2, one diameter; must be at least 2).
     pub cell_width: f64,
+    /// Event queue implementation (default `calendar`; `heap` is the baseline).
+    pub queue: scheduler::QueueKind,
     /// Random seed (default 1).
     pub seed: u64,
     /// Minutes between checkpoints in the `md` command (default 5).
@@ -115,6 +117,7 @@ impl Default for MdSettings {
             samples: 4,
             max_mode: 6,
             cell_width: 2.0,
+            queue: scheduler::QueueKind::Calendar,
             seed: 1,
             checkpoint_minutes: 5.0,
         }

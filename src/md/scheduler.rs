@@ -162,3 +162,353 @@ mod tests {
         }
     }
 }
+
+/// A calendar queue (Brown 1988) of `(time, disk)` with one entry per disk: a ring of buckets of width `w`
+/// covering a window of `buckets * w` from the current bucket, unsorted within a bucket (a bucket holds about
+/// two entries; intrusive doubly linked lists, so no allocation), and an overflow list beyond the window.
+/// Insert, remove and pop are O(1) on average. The width is set when the queue is built, from the mean delay
+/// of the events.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct CalendarQueue {
+    width: f64,
+    mask: u64,
+    /// Absolute bucket number of the current bucket.
+    current: u64,
+    times: Vec<f64>,
+    /// Bucket of each disk (`OVERFLOW` = the overflow list).
+    bucket_of: Vec<u32>,
+    next: Vec<u32>,
+    previous: Vec<u32>,
+    /// Head of each bucket's list; the last entry is the overflow list.
+    heads: Vec<u32>,
+    /// Cached earliest entry of the current bucket (cleared when it is removed).
+    cached: Option<(f64, u32)>,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl CalendarQueue {
+    /// Build from the event time of every disk, at current time `now`.
+    pub fn build(times: &[f64], now: f64) -> Self {
+        let n = times.len().max(1);
+        let finite: Vec<f64> = times
+            .iter()
+            .copied()
+            .filter(|&t| t < f64::MAX / 2.0)
+            .map(|t| t - now)
+            .collect();
+        let mean = if finite.is_empty() {
+            1.0
+        } else {
+            (finite.iter().sum::<f64>() / finite.len() as f64).max(1e-12)
+        };
+        // About two entries per bucket; a window of 8 N buckets (16 mean event delays).
+        let width = 2.0 * mean / n as f64;
+        let count = (8 * n).next_power_of_two().max(16);
+        let mut queue = CalendarQueue {
+            width,
+            mask: count as u64 - 1,
+            current: (now / width).floor().max(0.0) as u64,
+            times: times.to_vec(),
+            bucket_of: vec![NONE; times.len()],
+            next: vec![NONE; times.len()],
+            previous: vec![NONE; times.len()],
+            heads: vec![NONE; count + 1],
+            cached: None,
+        };
+        for disk in 0..times.len() {
+            queue.insert(disk as u32);
+        }
+        queue
+    }
+
+    /// Number of disks.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+    /// True if empty.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+    /// The time stored for `disk`.
+    pub fn time_of(&self, disk: usize) -> f64 {
+        self.times[disk]
+    }
+
+    #[inline(always)]
+    fn absolute_bucket(&self, time: f64) -> u64 {
+        let b = time / self.width;
+        if b >= 1.8e19 {
+            u64::MAX
+        } else {
+            (b.max(0.0) as u64).max(self.current)
+        }
+    }
+
+    #[inline(always)]
+    fn overflow(&self) -> usize {
+        self.heads.len() - 1
+    }
+
+    #[inline(always)]
+    fn link(&mut self, disk: u32, bucket: usize) {
+        let head = self.heads[bucket];
+        self.next[disk as usize] = head;
+        self.previous[disk as usize] = NONE;
+        if head != NONE {
+            self.previous[head as usize] = disk;
+        }
+        self.heads[bucket] = disk;
+        self.bucket_of[disk as usize] = bucket as u32;
+    }
+
+    #[inline(always)]
+    fn insert(&mut self, disk: u32) {
+        let t = self.times[disk as usize];
+        let b = self.absolute_bucket(t);
+        if b > self.current.saturating_add(self.mask) {
+            let o = self.overflow();
+            self.link(disk, o);
+        } else {
+            self.link(disk, (b & self.mask) as usize);
+            if b == self.current {
+                if let Some(c) = self.cached {
+                    if less((t, disk), c) {
+                        self.cached = Some((t, disk));
+                    }
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn remove(&mut self, disk: u32) {
+        let d = disk as usize;
+        let (p, n) = (self.previous[d], self.next[d]);
+        if p == NONE {
+            self.heads[self.bucket_of[d] as usize] = n;
+        } else {
+            self.next[p as usize] = n;
+        }
+        if n != NONE {
+            self.previous[n as usize] = p;
+        }
+        if let Some(c) = self.cached {
+            if c.1 == disk {
+                self.cached = None;
+            }
+        }
+    }
+
+    /// Change the time of `disk`'s entry.
+    #[inline]
+    pub fn update(&mut self, disk: usize, time: f64) {
+        self.remove(disk as u32);
+        self.times[disk] = time;
+        self.insert(disk as u32);
+    }
+
+    /// The earliest `(time, disk)`, advancing the current bucket as needed.
+    #[inline]
+    pub fn top(&mut self) -> Option<(f64, u32)> {
+        if self.times.is_empty() {
+            return None;
+        }
+        if let Some(c) = self.cached {
+            return Some(c);
+        }
+        let mut empty_steps = 0u64;
+        loop {
+            let index = (self.current & self.mask) as usize;
+            let mut best: Option<(f64, u32)> = None;
+            let mut d = self.heads[index];
+            while d != NONE {
+                let e = (self.times[d as usize], d);
+                if best.is_none_or(|b| less(e, b)) {
+                    best = Some(e);
+                }
+                d = self.next[d as usize];
+            }
+            if let Some(b) = best {
+                self.cached = Some(b);
+                return best;
+            }
+            self.current += 1;
+            empty_steps += 1;
+            let ring_empty = empty_steps > self.mask;
+            if (self.current & self.mask) == 0 || ring_empty {
+                self.refill_from_overflow(ring_empty);
+                empty_steps = 0;
+            }
+        }
+    }
+
+    /// Move overflow entries that now fall in the window into buckets; if `jump`, first move the current
+    /// bucket to the earliest overflow entry (the ring was empty).
+    fn refill_from_overflow(&mut self, jump: bool) {
+        let o = self.overflow();
+        if self.heads[o] == NONE {
+            return;
+        }
+        let mut pending = Vec::new();
+        let mut d = self.heads[o];
+        while d != NONE {
+            pending.push(d);
+            d = self.next[d as usize];
+        }
+        self.heads[o] = NONE;
+        if jump {
+            let earliest = pending
+                .iter()
+                .map(|&d| self.times[d as usize])
+                .fold(f64::MAX, f64::min);
+            let b = (earliest / self.width).min(1.8e19) as u64;
+            self.current = self.current.max(b);
+        }
+        for d in pending {
+            self.insert(d);
+        }
+    }
+
+    /// Check the lists (used by `validate_state`): every disk reachable exactly once from its bucket's head.
+    pub fn is_consistent(&self) -> bool {
+        let mut seen = vec![false; self.times.len()];
+        for (b, &head) in self.heads.iter().enumerate() {
+            let mut d = head;
+            let mut previous = NONE;
+            while d != NONE {
+                let i = d as usize;
+                if i >= seen.len()
+                    || seen[i]
+                    || self.bucket_of[i] as usize != b
+                    || self.previous[i] != previous
+                {
+                    return false;
+                }
+                seen[i] = true;
+                previous = d;
+                d = self.next[i];
+            }
+        }
+        seen.iter().all(|&s| s)
+    }
+}
+
+#[cfg(test)]
+mod calendar_tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn calendar_pops_like_the_heap() {
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(9);
+        let n = 300;
+        let times: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
+        let mut heap = EventQueue::build(&times);
+        let mut cal = CalendarQueue::build(&times, 0.0);
+        let mut now = 0.0;
+        for step in 0..20000 {
+            let a = heap.top().unwrap();
+            let b = cal.top().unwrap();
+            assert_eq!(a, b, "step {step}");
+            assert!(a.0 >= now);
+            now = a.0;
+            // Re-schedule the popped disk and, sometimes, another one; occasionally far away or never.
+            let t = match step % 97 {
+                0 => f64::MAX,
+                1 => now + 1e4,
+                _ => now + rng.random::<f64>() * 2.0,
+            };
+            heap.update(a.1 as usize, t);
+            cal.update(a.1 as usize, t);
+            let other = rng.random_range(0..n);
+            let t2 = now + rng.random::<f64>();
+            heap.update(other, t2);
+            cal.update(other, t2);
+        }
+        assert!(cal.is_consistent());
+    }
+}
+
+/// Which event queue the engine uses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum QueueKind {
+    /// Calendar queue (default: measured faster, see data/benchmarks/md.md).
+    #[default]
+    Calendar,
+    /// Indexed 4-ary heap (the baseline).
+    Heap,
+}
+
+/// The engine's event queue: either implementation behind one interface.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub enum Scheduler {
+    /// Indexed heap.
+    Heap(EventQueue),
+    /// Calendar queue.
+    Calendar(CalendarQueue),
+}
+
+impl Default for Scheduler {
+    fn default() -> Self {
+        Scheduler::Heap(EventQueue::default())
+    }
+}
+
+impl Scheduler {
+    /// Build a queue of the given kind from every disk's event time.
+    pub fn build(kind: QueueKind, times: &[f64], now: f64) -> Self {
+        match kind {
+            QueueKind::Heap => Scheduler::Heap(EventQueue::build(times)),
+            QueueKind::Calendar => Scheduler::Calendar(CalendarQueue::build(times, now)),
+        }
+    }
+    /// The earliest entry.
+    #[inline(always)]
+    pub fn top(&mut self) -> Option<(f64, u32)> {
+        match self {
+            Scheduler::Heap(q) => q.top(),
+            Scheduler::Calendar(q) => q.top(),
+        }
+    }
+    /// Move `disk`'s entry to `time`.
+    #[inline(always)]
+    pub fn update(&mut self, disk: usize, time: f64) {
+        match self {
+            Scheduler::Heap(q) => q.update(disk, time),
+            Scheduler::Calendar(q) => q.update(disk, time),
+        }
+    }
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        match self {
+            Scheduler::Heap(q) => q.len(),
+            Scheduler::Calendar(q) => q.len(),
+        }
+    }
+    /// True if empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Stored time of `disk`.
+    pub fn time_of(&self, disk: usize) -> f64 {
+        match self {
+            Scheduler::Heap(q) => q.time_of(disk),
+            Scheduler::Calendar(q) => q.time_of(disk),
+        }
+    }
+    /// Earliest stored time by a full scan (for validation).
+    pub fn earliest_time(&self) -> f64 {
+        (0..self.len())
+            .map(|d| self.time_of(d))
+            .fold(f64::MAX, f64::min)
+    }
+    /// Internal consistency.
+    pub fn is_consistent(&self) -> bool {
+        match self {
+            Scheduler::Heap(q) => q.is_consistent(),
+            Scheduler::Calendar(q) => q.is_consistent(),
+        }
+    }
+}
