@@ -101,8 +101,8 @@ struct Grid {
     /// Cell boundaries, `bounds[k] = k w`, with `bounds[per_side] = L` exactly.
     bounds: Vec<f64>,
     capacity: usize,
+    /// Per cell: the member count, then `capacity` slots.
     members: Vec<u32>,
-    counts: Vec<u32>,
     obstacle_start: Vec<u32>,
     obstacles: Vec<u32>,
 }
@@ -164,8 +164,7 @@ impl Grid {
             per_side,
             bounds,
             capacity,
-            members: vec![0; cells * capacity],
-            counts: vec![0; cells],
+            members: vec![0; cells * (capacity + 1)],
             obstacle_start,
             obstacles,
         })
@@ -180,37 +179,42 @@ impl Grid {
 
     #[inline(always)]
     fn insert(&mut self, cell: usize, disk: u32) {
-        let n = self.counts[cell] as usize;
+        let base = cell * (self.capacity + 1);
+        let n = self.members[base] as usize;
         assert!(
             n < self.capacity,
             "cell list overflow (capacity {}): disks overlap, an engine bug",
             self.capacity
         );
-        self.members[cell * self.capacity + n] = disk;
-        self.counts[cell] += 1;
+        self.members[base + 1 + n] = disk;
+        self.members[base] += 1;
     }
 
     #[inline(always)]
     fn remove(&mut self, cell: usize, disk: u32) {
-        let n = self.counts[cell] as usize;
-        let base = cell * self.capacity;
-        let list = &mut self.members[base..base + n];
+        let base = cell * (self.capacity + 1);
+        let n = self.members[base] as usize;
+        let list = &mut self.members[base + 1..base + 1 + n];
         let at = list
             .iter()
             .position(|&m| m == disk)
             .expect("disk is a member of its cell");
         list[at] = list[n - 1];
-        self.counts[cell] -= 1;
+        self.members[base] -= 1;
     }
 
     #[inline(always)]
     fn members(&self, cell: usize) -> &[u32] {
-        let base = cell * self.capacity;
-        &self.members[base..base + self.counts[cell] as usize]
+        let base = cell * (self.capacity + 1);
+        let n = self.members[base] as usize;
+        &self.members[base + 1..base + 1 + n]
     }
 
     fn clear(&mut self) {
-        self.counts.iter_mut().for_each(|c| *c = 0);
+        let stride = self.capacity + 1;
+        for c in self.members.chunks_exact_mut(stride) {
+            c[0] = 0;
+        }
     }
 }
 
@@ -631,26 +635,34 @@ impl Engine {
         let contact = self.contact;
         let mut best_disk = NEVER;
         let mut best_partner = NO_PARTNER;
+        let interior = cx >= 1 && cx + 1 < n && cy >= 1 && cy + 1 < n;
         for oy in rows {
-            let (ny, sy) = match (cy + oy).checked_sub(1) {
-                None => (n - 1, -l),
-                Some(v) if v == n => (0, l),
-                Some(v) => (v, 0.0),
-            };
-            let row = ny * n;
-            for ox in columns {
-                let (nx, sx) = match (cx + ox).checked_sub(1) {
+            let (ny, sy) = if interior {
+                (cy + oy - 1, 0.0)
+            } else {
+                match (cy + oy).checked_sub(1) {
                     None => (n - 1, -l),
                     Some(v) if v == n => (0, l),
                     Some(v) => (v, 0.0),
-                };
-                for &j in grid.members(row + nx) {
-                    if j as usize == i {
-                        continue;
+                }
+            };
+            let row = ny * n;
+            for ox in columns {
+                let (nx, sx) = if interior {
+                    (cx + ox - 1, 0.0)
+                } else {
+                    match (cx + ox).checked_sub(1) {
+                        None => (n - 1, -l),
+                        Some(v) if v == n => (0, l),
+                        Some(v) => (v, 0.0),
                     }
+                };
+                // Disk i itself gives dr = dv = 0, hence b = 0 and "never": no test needed.
+                let (xs, ys) = (x - sx, y - sy);
+                for &j in grid.members(row + nx) {
                     let e = &self.disks[j as usize];
                     let dtj = t - e.time;
-                    let dr = [e.x + e.vx * dtj + sx - x, e.y + e.vy * dtj + sy - y];
+                    let dr = [e.x + e.vx * dtj - xs, e.y + e.vy * dtj - ys];
                     let dv = [e.vx - vx, e.vy - vy];
                     let s = contact_time_branchless(dr, dv, contact);
                     if s < best_disk {
