@@ -1,11 +1,21 @@
-//! Integration tests: md. Every test ends with `validate_state`.
+//! Integration tests: md. Every test that builds a state ends with `validate_state`.
 
+use crate::common::run_cli;
 use grancasimir::md::{KickSchedule, MdSettings, Simulation};
 use grancasimir::{Configuration, Intruder, StatePoint};
+use std::path::PathBuf;
 
 /// Relative energy drift allowed at alpha = 1 over 1e6 collisions: rounding of ~1e-16 per collision
-/// accumulating as a random walk (sqrt(1e6) * 1e-16 ~ 1e-13) with a wide margin.
+/// accumulating as a random walk (sqrt(1e6) * 1e-16 ~ 1e-13), with a wide margin (the spec's 1e-9).
 const ENERGY_TOLERANCE: f64 = 1e-9;
+/// Momentum bookkeeping: rounding relative to the total momentum exchanged.
+const MOMENTUM_TOLERANCE: f64 = 1e-10;
+/// Enskog collision frequency with Henderson chi at phi = 0.24: the spec's 3 %.
+const ENSKOG_TOLERANCE: f64 = 0.03;
+/// Driven steady temperature against the mean-field T_0: the spec's 10 %.
+const TEMPERATURE_TOLERANCE: f64 = 0.10;
+/// Statistical comparisons: z = 4 standard errors (false alarm about 6e-5 per comparison).
+const Z: f64 = 4.0;
 
 fn reference(phi: f64, alpha: f64, settings: &MdSettings, seed: u64) -> Simulation {
     let point = StatePoint::new(phi, alpha).unwrap();
@@ -28,31 +38,48 @@ fn small(phi: f64, alpha: f64, box_side: f64, settings: &MdSettings, seed: u64) 
     Simulation::new(&point, &geometry, settings, seed).unwrap()
 }
 
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("grancasimir-md-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn total_momentum_with_intruders(sim: &Simulation) -> [f64; 2] {
+    let p = sim.engine().total_momentum();
+    let impulse = sim.engine().intruder_impulses();
+    [
+        p[0] + impulse.iter().map(|i| i[0]).sum::<f64>(),
+        p[1] + impulse.iter().map(|i| i[1]).sum::<f64>(),
+    ]
+}
+
+fn momentum_scale(sim: &Simulation) -> f64 {
+    let impulse = sim.engine().intruder_impulses();
+    impulse.iter().map(|i| i[0].abs() + i[1].abs()).sum::<f64>() + sim.engine().disk_count() as f64
+}
+
 fn elastic_energy_and_momentum(collisions_per_disk: f64) {
     let mut sim = small(0.4, 1.0, 40.0, &MdSettings::default(), 5);
     sim.engine_mut().disable_driving();
     let n = sim.engine().disk_count() as f64;
     let e0 = sim.engine().kinetic_energy();
-    let p0 = sim.engine().total_momentum();
+    let p0 = total_momentum_with_intruders(&sim);
     let target = (collisions_per_disk * n / 2.0) as u64;
     sim.engine_mut().run_until(target, f64::MAX);
     let e1 = sim.engine().kinetic_energy();
-    let p1 = sim.engine().total_momentum();
-    let impulse: Vec<[f64; 2]> = sim.engine().intruder_impulses().to_vec();
-    let total = [
-        p1[0] + impulse.iter().map(|i| i[0]).sum::<f64>(),
-        p1[1] + impulse.iter().map(|i| i[1]).sum::<f64>(),
-    ];
+    let p1 = total_momentum_with_intruders(&sim);
     assert!(((e1 - e0) / e0).abs() < ENERGY_TOLERANCE, "{e0} -> {e1}");
-    // Momentum: disks plus intruders conserved; tolerance: rounding relative to the impulses exchanged.
-    let scale = impulse.iter().map(|i| i[0].abs() + i[1].abs()).sum::<f64>() + n;
-    assert!(
-        (total[0] - p0[0]).abs() < 1e-10 * scale,
-        "{p0:?} -> {total:?}"
-    );
-    assert!(
-        (total[1] - p0[1]).abs() < 1e-10 * scale,
-        "{p0:?} -> {total:?}"
+    let scale = momentum_scale(&sim);
+    for a in 0..2 {
+        assert!(
+            (p1[a] - p0[a]).abs() < MOMENTUM_TOLERANCE * scale,
+            "{p0:?} -> {p1:?}"
+        );
+    }
+    eprintln!(
+        "elastic: {} collisions, relative energy change {:e}",
+        sim.engine().counters().disk_collisions,
+        (e1 - e0) / e0
     );
     sim.engine().validate_state().unwrap();
 }
@@ -65,17 +92,315 @@ fn elastic_run_conserves_energy_and_momentum_short() {
 #[test]
 #[ignore = "long: 1e6 collisions"]
 fn elastic_run_conserves_energy_and_momentum_long() {
-    // 480 disks: 1e6 collisions is about 4200 collisions per disk.
+    // About 480 disks: 1e6 collisions is about 4200 collisions per disk.
     elastic_energy_and_momentum(4200.0);
 }
 
 #[test]
-fn no_overlap_after_driven_runs_at_both_densities() {
-    for phi in [0.24, 0.66] {
-        let mut sim = reference(phi, 0.8, &MdSettings::default(), 3);
-        let n = sim.engine().disk_count() as f64;
-        sim.engine_mut()
-            .run_until((60.0 * n / 2.0) as u64, f64::MAX);
-        sim.engine().validate_state().unwrap();
+fn paired_kicks_conserve_momentum() {
+    let mut sim = small(0.4, 0.8, 40.0, &MdSettings::default(), 8);
+    let p0 = total_momentum_with_intruders(&sim);
+    let n = sim.engine().disk_count() as f64;
+    sim.engine_mut()
+        .run_until((100.0 * n / 2.0) as u64, f64::MAX);
+    assert!(sim.engine().counters().kicks > 0);
+    let p1 = total_momentum_with_intruders(&sim);
+    let scale = momentum_scale(&sim);
+    for a in 0..2 {
+        assert!(
+            (p1[a] - p0[a]).abs() < MOMENTUM_TOLERANCE * scale,
+            "{p0:?} -> {p1:?}"
+        );
     }
+    sim.engine().validate_state().unwrap();
+}
+
+fn no_overlap(collisions_per_disk: f64) {
+    for phi in [0.24, 0.66] {
+        for schedule in [KickSchedule::PerDisk, KickSchedule::Global] {
+            let settings = MdSettings {
+                schedule,
+                ..MdSettings::default()
+            };
+            let mut sim = reference(phi, 0.8, &settings, 3);
+            let n = sim.engine().disk_count() as f64;
+            sim.engine_mut()
+                .run_until((collisions_per_disk * n / 2.0) as u64, f64::MAX);
+            sim.engine().validate_state().unwrap();
+        }
+    }
+}
+
+#[test]
+fn no_overlap_after_driven_runs_at_both_densities() {
+    no_overlap(30.0);
+}
+
+#[test]
+#[ignore = "long: 2000 collisions per disk at N = 3000 and 8300"]
+fn no_overlap_after_long_driven_runs() {
+    no_overlap(2000.0);
+}
+
+fn short_settings() -> MdSettings {
+    MdSettings {
+        warmup: 20.0,
+        tau: 10.0,
+        samples: 2,
+        ..MdSettings::default()
+    }
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    let run = |seed| {
+        let mut sim = small(0.5, 0.8, 40.0, &short_settings(), seed);
+        sim.run_intervals(3, |_| {});
+        sim.engine().validate_state().unwrap();
+        (sim.engine().state_digest(), sim.records().to_vec())
+    };
+    let (a, ra) = run(21);
+    let (b, rb) = run(21);
+    let (c, _) = run(22);
+    assert_eq!(a, b);
+    assert_eq!(ra, rb);
+    assert_ne!(a, c);
+}
+
+#[test]
+fn checkpoint_and_resume_equals_uninterrupted() {
+    for schedule in [KickSchedule::PerDisk, KickSchedule::Global] {
+        let settings = MdSettings {
+            schedule,
+            ..short_settings()
+        };
+        let mut straight = small(0.5, 0.8, 40.0, &settings, 4);
+        straight.run_intervals(5, |_| {});
+        let dir = temp_dir(&format!("resume-{schedule:?}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("checkpoint.json");
+        let mut first = small(0.5, 0.8, 40.0, &settings, 4);
+        first.run_intervals(3, |_| {});
+        first.save_checkpoint(&path).unwrap();
+        drop(first);
+        let mut resumed = Simulation::load_checkpoint(&path).unwrap();
+        resumed.run_intervals(2, |_| {});
+        assert_eq!(
+            resumed.engine().state_digest(),
+            straight.engine().state_digest()
+        );
+        assert_eq!(resumed.records(), straight.records());
+        resumed.engine().validate_state().unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[test]
+fn elastic_collision_frequency_matches_enskog_with_henderson_chi() {
+    // Empty box, L = 100: N = 764 at phi = 0.24; 400 collisions per disk (1.5e5 collisions, noise ~0.3 %).
+    let point = StatePoint::new(0.24, 1.0).unwrap();
+    let geometry = Configuration::new(100.0, vec![], 1.0).unwrap();
+    let settings = MdSettings {
+        warmup: 50.0,
+        tau: 50.0,
+        samples: 0,
+        ..MdSettings::default()
+    };
+    let mut sim = Simulation::new(&point, &geometry, &settings, 6).unwrap();
+    sim.engine_mut().disable_driving();
+    sim.run_intervals(8, |_| {});
+    let r = sim.results();
+    let temperature = sim.engine().temperature();
+    let enskog = point.enskog_collision_frequency(temperature);
+    let ratio = r.collision_frequency.mean / enskog;
+    eprintln!(
+        "alpha = 1, phi = 0.24: omega_MD / omega_Enskog = {ratio:.5} (+- {:.5})",
+        r.collision_frequency.standard_error / enskog
+    );
+    assert!((ratio - 1.0).abs() < ENSKOG_TOLERANCE, "{ratio}");
+    sim.engine().validate_state().unwrap();
+}
+
+#[test]
+fn driven_run_reaches_mean_field_temperature() {
+    let settings = MdSettings {
+        warmup: 50.0,
+        tau: 25.0,
+        samples: 2,
+        ..MdSettings::default()
+    };
+    let mut sim = reference(0.24, 0.8, &settings, 9);
+    sim.run_intervals(6, |_| {});
+    let r = sim.results();
+    eprintln!(
+        "alpha = 0.8, phi = 0.24: T_s/T_0 = {:.5} +- {:.5}",
+        r.temperature_ratio.mean, r.temperature_ratio.standard_error
+    );
+    assert!((r.temperature_ratio.mean - 1.0).abs() < TEMPERATURE_TOLERANCE);
+    sim.engine().validate_state().unwrap();
+}
+
+#[test]
+fn steady_temperature_does_not_depend_on_kick_rate_or_schedule() {
+    let mut values = Vec::new();
+    for schedule in [KickSchedule::PerDisk, KickSchedule::Global] {
+        for kick_rate in [0.5, 2.0] {
+            let settings = MdSettings {
+                warmup: 50.0,
+                tau: 20.0,
+                samples: 4,
+                kick_rate,
+                schedule,
+                ..MdSettings::default()
+            };
+            let point = StatePoint::new(0.3, 0.8).unwrap();
+            let geometry = Configuration::new(80.0, vec![], 1.0).unwrap();
+            let mut sim = Simulation::new(&point, &geometry, &settings, 12).unwrap();
+            sim.run_intervals(16, |_| {});
+            let t = sim.results().temperature_ratio;
+            eprintln!(
+                "{schedule:?}, kick rate {kick_rate}: T_s/T_0 = {:.5} +- {:.5}",
+                t.mean, t.standard_error
+            );
+            sim.engine().validate_state().unwrap();
+            values.push(t);
+        }
+    }
+    for a in &values {
+        for b in &values {
+            let error = (a.standard_error.powi(2) + b.standard_error.powi(2)).sqrt();
+            assert!((a.mean - b.mean).abs() <= Z * error, "{a:?} vs {b:?}");
+        }
+    }
+}
+
+#[test]
+fn too_high_packing_fraction_is_refused() {
+    let point = StatePoint::new(0.85, 0.8).unwrap();
+    let geometry = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
+    let e = Simulation::new(&point, &geometry, &MdSettings::default(), 1)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("phi") && e.contains("0.85") && e.contains("0.8"),
+        "{e}"
+    );
+}
+
+#[test]
+fn negative_tau_is_refused() {
+    let settings = MdSettings {
+        tau: -1.0,
+        ..MdSettings::default()
+    };
+    let point = StatePoint::new(0.3, 0.8).unwrap();
+    let geometry = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
+    let e = Simulation::new(&point, &geometry, &settings, 1)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tau") && e.contains("-1"), "{e}");
+    let out = run_cli(&["md", "--tau=-5", "--out", "/nonexistent/never"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("tau") && stderr.contains("-5"), "{stderr}");
+}
+
+#[test]
+fn overlapping_intruders_are_refused_by_the_command() {
+    let dir = temp_dir("overlap");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("bad.toml");
+    std::fs::write(
+        &config,
+        "box_side = 100.0\n[[intruder]]\nx = 40.0\ny = 50.0\nradius = 10.0\n[[intruder]]\nx = 55.0\ny = 50.0\nradius = 10.0\n",
+    )
+    .unwrap();
+    let out = run_cli(&[
+        "md",
+        config.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("overlap"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unreadable_checkpoint_is_a_clear_error() {
+    let dir = temp_dir("badcheckpoint");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("checkpoint.json");
+    std::fs::write(&path, "{ not json").unwrap();
+    let e = Simulation::load_checkpoint(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("checkpoint") && e.contains("not a valid checkpoint"),
+        "{e}"
+    );
+    let e = Simulation::load_checkpoint(&dir.join("missing.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cannot read"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn command_refuses_existing_folder_and_resumes_bitwise() {
+    let dir = temp_dir("cli");
+    let straight = dir.join("straight");
+    let killed = dir.join("killed");
+    let common = [
+        "--phi",
+        "0.3",
+        "--tau",
+        "10",
+        "--warmup",
+        "20",
+        "--samples",
+        "1",
+    ];
+    let run = |out: &PathBuf, intervals: &str, extra: &[&str]| {
+        let mut a = vec!["md"];
+        a.extend(common);
+        a.extend(["--intervals", intervals, "--out", out.to_str().unwrap()]);
+        a.extend(extra);
+        run_cli(&a)
+    };
+    assert!(run(&straight, "3", &[]).status.success());
+    let again = run(&straight, "3", &[]);
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    assert!(run(&straight, "3", &["--force"]).status.success());
+    assert!(run(&killed, "2", &[]).status.success());
+    let resumed = run_cli(&[
+        "md",
+        "--resume",
+        killed.to_str().unwrap(),
+        "--intervals",
+        "3",
+    ]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let digest = |p: &PathBuf| {
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap())
+                .unwrap();
+        s["state_digests"].clone()
+    };
+    assert_eq!(digest(&straight), digest(&killed));
+    let rows = |p: &PathBuf| {
+        std::fs::read_to_string(p.join("intervals.csv"))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(rows(&straight), rows(&killed));
+    assert_eq!(rows(&straight).len(), 4);
+    let _ = std::fs::remove_dir_all(&dir);
 }
