@@ -37,6 +37,9 @@ pub struct Args {
     /// Event queue.
     #[arg(long, value_enum, default_value_t = QueueKind::Calendar)]
     pub queue: QueueKind,
+    /// Sizes of the scaling series (default 1000, 3000, 10000, 30000, 100000; quick: 1000, 10000, 30000).
+    #[arg(long, value_delimiter = ',')]
+    pub sizes: Option<Vec<usize>>,
     /// Print the event counts to stderr.
     #[arg(long)]
     pub verbose: bool,
@@ -129,12 +132,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         (50.0, 300.0)
     };
-    let mut systems: Vec<(f64, f64)> = vec![(0.24, 200.0), (0.66, 200.0)];
+    let mut systems: Vec<(f64, f64)> = Vec::new();
+    if args.sizes.is_none() || args.reference_only {
+        systems.extend([(0.24, 200.0), (0.66, 200.0)]);
+    }
     if !args.reference_only {
-        let sizes: &[usize] = if args.quick {
-            &[1000, 10000, 30000]
-        } else {
-            &[1000, 3000, 10000, 30000, 100000]
+        let sizes: Vec<usize> = match &args.sizes {
+            Some(s) => s.clone(),
+            None if args.quick => vec![1000, 10000, 30000],
+            None => vec![1000, 3000, 10000, 30000, 100000],
         };
         systems.extend(sizes.iter().map(|&n| (0.66, box_side_for(n, 0.66))));
     }

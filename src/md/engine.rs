@@ -272,7 +272,13 @@ pub struct Engine {
     intruder_impulse: Vec<[f64; 2]>,
     /// Cumulative `sum |r_ij| J_ij` over disk-disk collisions (virial, mass length^2/time).
     virial: f64,
+    /// Disk-disk collision count at which the disks are next re-sorted by cell.
+    next_resort: u64,
 }
+
+/// Re-sort the disks by cell every this many disk-disk collisions per disk (keeps the stencil in cache; the
+/// cost, one re-prediction of every disk, is below 1 % of the run).
+const RESORT_COLLISIONS_PER_DISK: u64 = 20;
 
 impl Engine {
     /// Set up a state: `N = round(phi A_free / (pi r^2))` disks placed without overlap, Maxwellian velocities
@@ -378,7 +384,9 @@ impl Engine {
             rng,
             counters: EngineCounters::default(),
             virial: 0.0,
+            next_resort: 0,
         };
+        engine.next_resort = RESORT_COLLISIONS_PER_DISK * engine.disks.len() as u64 / 2;
         engine.rebuild_cells();
         engine.rebuild_events();
         Ok(engine)
@@ -755,6 +763,10 @@ impl Engine {
             }
             self.time = t;
             self.process(i as usize);
+            if self.counters.disk_collisions >= self.next_resort {
+                self.next_resort += RESORT_COLLISIONS_PER_DISK * self.disks.len() as u64 / 2;
+                self.resort_by_cell();
+            }
         }
     }
 

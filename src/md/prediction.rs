@@ -110,9 +110,10 @@ mod tests {
 
     #[test]
     fn stable_for_tiny_gaps() {
-        // Gap 1e-12 at speed 1: the naive formula loses all digits, this one keeps them.
+        // Gap 1e-12 at speed 1: the root keeps the accuracy of c.
         let t = contact_time([2.0 + 1e-12, 0.0], [-1.0, 0.0], 2.0).unwrap();
-        assert!((t - 1e-12).abs() < 1e-20, "{t}");
+        // c = |dr|^2 - 4 carries a rounding error of ~1e-15 (absolute); the root keeps that accuracy.
+        assert!((t - 1e-12).abs() < 1e-14, "{t}");
     }
 
     #[test]

@@ -12,6 +12,8 @@ const ENERGY_TOLERANCE: f64 = 1e-9;
 const MOMENTUM_TOLERANCE: f64 = 1e-10;
 /// Enskog collision frequency with Henderson chi at phi = 0.24: the spec's 3 %.
 const ENSKOG_TOLERANCE: f64 = 0.03;
+/// Henderson's equation of state is accurate to a few 1e-3 at phi = 0.24; statistical noise ~1e-3.
+const EOS_TOLERANCE: f64 = 0.02;
 /// Driven steady temperature against the mean-field T_0: the spec's 10 %.
 const TEMPERATURE_TOLERANCE: f64 = 0.10;
 /// Statistical comparisons: z = 4 standard errors (false alarm about 6e-5 per comparison).
@@ -58,14 +60,12 @@ fn momentum_scale(sim: &Simulation) -> f64 {
     impulse.iter().map(|i| i[0].abs() + i[1].abs()).sum::<f64>() + sim.engine().disk_count() as f64
 }
 
-fn elastic_energy_and_momentum(collisions_per_disk: f64) {
+fn elastic_energy_and_momentum(collisions: u64) {
     let mut sim = small(0.4, 1.0, 40.0, &MdSettings::default(), 5);
     sim.engine_mut().disable_driving();
-    let n = sim.engine().disk_count() as f64;
     let e0 = sim.engine().kinetic_energy();
     let p0 = total_momentum_with_intruders(&sim);
-    let target = (collisions_per_disk * n / 2.0) as u64;
-    sim.engine_mut().run_until(target, f64::MAX);
+    sim.engine_mut().run_until(collisions, f64::MAX);
     let e1 = sim.engine().kinetic_energy();
     let p1 = total_momentum_with_intruders(&sim);
     assert!(((e1 - e0) / e0).abs() < ENERGY_TOLERANCE, "{e0} -> {e1}");
@@ -86,14 +86,14 @@ fn elastic_energy_and_momentum(collisions_per_disk: f64) {
 
 #[test]
 fn elastic_run_conserves_energy_and_momentum_short() {
-    elastic_energy_and_momentum(400.0);
+    elastic_energy_and_momentum(40_000);
 }
 
 #[test]
 #[ignore = "long: 1e6 collisions"]
 fn elastic_run_conserves_energy_and_momentum_long() {
-    // About 480 disks: 1e6 collisions is about 4200 collisions per disk.
-    elastic_energy_and_momentum(4200.0);
+    // 191 disks: 1e6 collisions is about 10^4 collisions per disk.
+    elastic_energy_and_momentum(1_000_000);
 }
 
 #[test]
@@ -218,6 +218,18 @@ fn elastic_collision_frequency_matches_enskog_with_henderson_chi() {
         r.collision_frequency.standard_error / enskog
     );
     assert!((ratio - 1.0).abs() < ENSKOG_TOLERANCE, "{ratio}");
+    // Collisional-virial pressure against the Henderson equation of state p = n T (1 + phi^2/8)/(1 - phi)^2.
+    let phi: f64 = 0.24;
+    let eos = point.number_density() * temperature * (1.0 + phi * phi / 8.0) / (1.0 - phi).powi(2);
+    let pressure_ratio = r.pressure.mean / eos;
+    eprintln!(
+        "alpha = 1, phi = 0.24: p_MD / p_Henderson = {pressure_ratio:.5} (+- {:.5})",
+        r.pressure.standard_error / eos
+    );
+    assert!(
+        (pressure_ratio - 1.0).abs() < EOS_TOLERANCE,
+        "{pressure_ratio}"
+    );
     sim.engine().validate_state().unwrap();
 }
 
