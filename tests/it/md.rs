@@ -416,3 +416,27 @@ fn command_refuses_existing_folder_and_resumes_bitwise() {
     assert_eq!(rows(&straight).len(), 4);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn adaptive_stop_and_results_shape() {
+    use grancasimir::md::simulation::{StopReason, StopRule};
+    let mut sim = small(0.4, 0.8, 40.0, &short_settings(), 2);
+    let rule = StopRule {
+        min_intervals: 1,
+        max_intervals: 3,
+        resolve_sign_at: None,
+        target_error: Some(1e-12),
+        time_budget: None,
+    };
+    let mut seen = 0;
+    let reason = sim.run_adaptive(rule, |_| seen += 1);
+    assert_eq!(reason, StopReason::MaxIntervals);
+    assert_eq!(seen, 3);
+    let r = sim.results();
+    assert_eq!(r.forces.len(), 2);
+    assert_eq!(r.forces[0].force_x.samples, 3);
+    let s = &r.structure;
+    assert_eq!(s.k.len(), s.transverse.len());
+    assert!(s.samples == 6 && s.k.windows(2).all(|w| w[0] < w[1]));
+    sim.engine().validate_state().unwrap();
+}
