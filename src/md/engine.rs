@@ -542,8 +542,82 @@ impl Engine {
     }
 
     /// Re-predict every disk and rebuild the queue (after a global change of velocities).
+    ///
+    /// All disks are first streamed to the current time; every pair of the stencil is then evaluated once
+    /// (same cell, and the four forward neighbour cells), which halves the cost of a full re-prediction.
     fn rebuild_events(&mut self) {
-        self.events = (0..self.disks.len()).map(|i| self.predict(i)).collect();
+        self.synchronise();
+        let count = self.disks.len();
+        let mut events: Vec<Event> = (0..count)
+            .map(|i| self.predict_scan::<0, 0>(i, [], [], None))
+            .collect();
+        let mut best: Vec<(f64, u32)> = vec![(NEVER, NO_PARTNER); count];
+        let n = self.grid.per_side;
+        let l = self.box_side;
+        let contact = self.contact;
+        let disks = &self.disks;
+        let mut test = |i: u32, j: u32, sx: f64, sy: f64| {
+            let (a, b) = (&disks[i as usize], &disks[j as usize]);
+            let dr = [b.x + sx - a.x, b.y + sy - a.y];
+            let dv = [b.vx - a.vx, b.vy - a.vy];
+            let t = contact_time_branchless(dr, dv, contact);
+            if t < best[i as usize].0 {
+                best[i as usize] = (t, j);
+            }
+            if t < best[j as usize].0 {
+                best[j as usize] = (t, i);
+            }
+        };
+        for cy in 0..n {
+            for cx in 0..n {
+                let own = self.grid.members(cy * n + cx);
+                for (a, &i) in own.iter().enumerate() {
+                    for &j in &own[a + 1..] {
+                        test(i, j, 0.0, 0.0);
+                    }
+                }
+                for (ox, oy) in [(1i64, 0i64), (1, 1), (0, 1), (-1, 1)] {
+                    let (mut nx, mut ny) = (cx as i64 + ox, cy as i64 + oy);
+                    let (mut sx, mut sy) = (0.0, 0.0);
+                    if nx < 0 {
+                        nx += n as i64;
+                        sx = -l;
+                    } else if nx >= n as i64 {
+                        nx -= n as i64;
+                        sx = l;
+                    }
+                    if ny >= n as i64 {
+                        ny -= n as i64;
+                        sy = l;
+                    }
+                    let other = self.grid.members(ny as usize * n + nx as usize);
+                    for &i in own {
+                        for &j in other {
+                            test(i, j, sx, sy);
+                        }
+                    }
+                }
+            }
+        }
+        let t = self.time;
+        for (i, e) in events.iter_mut().enumerate() {
+            let (dt, partner) = best[i];
+            if partner == NO_PARTNER {
+                continue;
+            }
+            let candidate_time = t + dt;
+            let counter = self.disks[partner as usize].counter;
+            e.candidate_time = candidate_time;
+            e.candidate_partner = partner;
+            e.candidate_counter = counter;
+            if candidate_time < e.time {
+                e.time = candidate_time;
+                e.kind = EventKind::Disk;
+                e.partner = partner;
+                e.partner_counter = counter;
+            }
+        }
+        self.events = events;
         let times: Vec<f64> = self.events.iter().map(|e| e.time).collect();
         self.queue = Scheduler::build(self.queue_kind, &times, self.time);
     }
