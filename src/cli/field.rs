@@ -1,10 +1,602 @@
-//! The `field` command (not yet implemented).
+//! The `field` command: the force on a test intruder at each point of a grid around a fixed configuration
+//! (SSW12 Fig. 5; docs/theory.md sections 6.5 and 9.8), with overdamped trajectories, equilibrium points and their
+//! kind, the attractive subdomains, and a table of |F| and angle at named points (the form of SSW12 Table 1).
+
+use crate::cli::force::ModelFlags;
+use crate::cli::phase::{parse_grid, parse_list, with_suffix, GridSize};
+use crate::io::csv_out::write_table;
+use crate::math::contour::segments_to_polyline;
+use crate::math::fixed_points::EquilibriumKind;
+use crate::math::ode::{OdeSettings, StopReason};
+use crate::plot::heatmap::Overlay;
+use crate::plot::vector_field::{draw_field, Arrow, Disk, FieldFigure, MarkedPoint, Marker};
+use crate::theory::maps::field::{compute_field, ring_starts, FieldGrid, FieldMap, PointForce};
+use crate::theory::maps::models::TestIntruderField;
+use crate::{Configuration, Error};
+use plotters::style::RGBColor;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Where trajectories start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TrajectoryStarts {
+    /// A ring of `--ring-count` points of radius `--ring-radius` around the centroid of the fixed intruders
+    /// (plus any `--start` points).
+    Ring,
+    /// Only the `--start` points (none if not given).
+    None,
+}
+
+/// Parse `x,y;x,y;...`.
+///
+/// # Errors
+/// A malformed pair.
+pub fn parse_points(text: &str) -> Result<Vec<[f64; 2]>, String> {
+    text.split(';')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| match parse_list(s)?[..] {
+            [x, y] => Ok([x, y]),
+            _ => Err(format!("`{s}`: expected x,y")),
+        })
+        .collect()
+}
+
+/// Parse `x0,x1,y0,y1` (increasing in each pair).
+///
+/// # Errors
+/// A malformed or non-increasing range.
+pub fn parse_window(text: &str) -> Result<[f64; 4], String> {
+    match parse_list(text)?[..] {
+        [x0, x1, y0, y1] if x0 < x1 && y0 < y1 => Ok([x0, x1, y0, y1]),
+        [_, _, _, _] => Err(format!("`{text}`: need x0 < x1 and y0 < y1")),
+        _ => Err(format!("`{text}`: expected x0,x1,y0,y1")),
+    }
+}
+
+/// Default configuration file.
+pub const DEFAULT_CONFIG: &str = "data/configs/square.toml";
+/// Default grid.
+pub const DEFAULT_FIELD_GRID: GridSize = GridSize { nx: 100, ny: 100 };
+/// Number of arrows drawn along each axis (the arrow grid is every k-th node).
+pub const ARROWS_PER_SIDE: usize = 25;
 
 /// Arguments of `grancasimir field`.
-#[derive(Debug, clap::Args)]
-pub struct Args {}
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// Configuration file of the fixed intruders (TOML; see data/configs/).
+    #[arg(default_value = DEFAULT_CONFIG)]
+    pub config: PathBuf,
+    /// State-point and model flags (override the file).
+    #[command(flatten)]
+    pub flags: ModelFlags,
+    /// Radius of the test intruder (r).
+    #[arg(long, default_value_t = 10.0)]
+    pub test_radius: f64,
+    /// Exclusion: points closer (centre to centre) than this factor times (R_fixed + R_test) to a fixed intruder
+    /// are excluded (1.5 gives 3R for equal radii: the short-range zone the theory does not describe).
+    #[arg(long, default_value_t = 1.5)]
+    pub exclusion_factor: f64,
+    /// Grid NXxNY [default 100x100].
+    #[arg(long, value_parser = parse_grid)]
+    pub grid: Option<GridSize>,
+    /// Window x0,x1,y0,y1 (r) [default: the bounding box of the fixed centres widened by 4 R_max on each side].
+    #[arg(long, value_parser = parse_window)]
+    pub range: Option<[f64; 4]>,
+    /// Trajectory start points.
+    #[arg(long, value_enum, default_value = "ring")]
+    pub trajectories: TrajectoryStarts,
+    /// Ring radius (r) [default: 0.8 of the half-width of the window].
+    #[arg(long)]
+    pub ring_radius: Option<f64>,
+    /// Number of ring points.
+    #[arg(long, default_value_t = 24)]
+    pub ring_count: usize,
+    /// Extra start points, x,y;x,y;...
+    #[arg(long, value_parser = parse_points, allow_hyphen_values = true)]
+    pub start: Option<Vec<[f64; 2]>>,
+    /// Table points, x,y;x,y;... named A, B, C, ... [default: four characteristic points around the
+    /// configuration, see `default_points`].
+    #[arg(long, value_parser = parse_points, allow_hyphen_values = true)]
+    pub points: Option<Vec<[f64; 2]>>,
+    /// Relative and absolute (in r) per-step tolerance of the Dormand-Prince trajectories.
+    #[arg(long, default_value_t = 1e-6)]
+    pub ode_tolerance: f64,
+    /// CSV prefix: PREFIX-grid.csv, PREFIX-equilibria.csv, PREFIX-trajectories.csv, PREFIX-points.csv.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Figure (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
 
-/// Run `grancasimir field`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`grancasimir field` is not implemented yet")
+impl Default for Args {
+    fn default() -> Self {
+        Args {
+            config: PathBuf::from(DEFAULT_CONFIG),
+            flags: ModelFlags {
+                phi: None,
+                alpha: None,
+                temperature: None,
+                model: None,
+                normalisation: None,
+                no_subtract_equilibrium: false,
+                kick_t_noise: false,
+                mean_free_path: None,
+            },
+            test_radius: 10.0,
+            exclusion_factor: 1.5,
+            grid: None,
+            range: None,
+            trajectories: TrajectoryStarts::Ring,
+            ring_radius: None,
+            ring_count: 24,
+            start: None,
+            points: None,
+            ode_tolerance: 1e-6,
+            out: None,
+            plot: None,
+        }
+    }
+}
+
+/// What `field` computed.
+#[derive(Debug, Clone)]
+pub struct FieldOutput {
+    /// The field, equilibria, attractive subdomains and trajectories.
+    pub map: FieldMap,
+    /// |F| and angle at the named points.
+    pub table: Vec<PointForce>,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Centroid of the fixed centres and the characteristic half-extent `s` (half the larger side of their bounding
+/// box; `3 R_max` for a single intruder).
+pub fn centroid_and_extent(configuration: &Configuration) -> ([f64; 2], f64) {
+    let c = configuration.intruders();
+    let n = c.len().max(1) as f64;
+    let centre = [
+        c.iter().map(|i| i.center[0]).sum::<f64>() / n,
+        c.iter().map(|i| i.center[1]).sum::<f64>() / n,
+    ];
+    let extent = |k: usize| {
+        let lo = c.iter().map(|i| i.center[k]).fold(f64::INFINITY, f64::min);
+        let hi = c
+            .iter()
+            .map(|i| i.center[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (hi - lo)
+    };
+    let r_max = c.iter().map(|i| i.radius).fold(0.0, f64::max);
+    let s = extent(0).max(extent(1));
+    (centre, if s > 0.0 { s } else { 3.0 * r_max })
+}
+
+/// The default table points A-D around a configuration of centroid `c` and half-extent `s` (for the default
+/// square, `c = (100, 100)`, `s = 30`): A = c + (s/2, 0) inside the square on its horizontal mid-line; B = c +
+/// (0, 2s) outside the top edge on the vertical mid-line; C = c + (2s, 2s/3) outside the right edge, off the
+/// mid-line; D = c + (2s, 2s) outside a corner on the diagonal. SSW12 does not give its points; these are chosen
+/// so that symmetry fixes the angles at A (0 or 180), B (+-90) and D (45 or 225), as in SSW12 Table 1.
+pub fn default_points(centre: [f64; 2], s: f64) -> Vec<[f64; 2]> {
+    vec![
+        [centre[0] + 0.5 * s, centre[1]],
+        [centre[0], centre[1] + 2.0 * s],
+        [centre[0] + 2.0 * s, centre[1] + 2.0 * s / 3.0],
+        [centre[0] + 2.0 * s, centre[1] + 2.0 * s],
+    ]
+}
+
+/// Name of the `i`-th table point: A, B, ..., Z, P27, ...
+pub fn point_name(i: usize) -> String {
+    if i < 26 {
+        ((b'A' + i as u8) as char).to_string()
+    } else {
+        format!("P{}", i + 1)
+    }
+}
+
+fn stop_text(
+    stop: StopReason,
+    last: [f64; 2],
+    window: [f64; 4],
+    field: &TestIntruderField,
+) -> &'static str {
+    match stop {
+        StopReason::Stationary => "stationary",
+        StopReason::Excluded => {
+            let edge = (last[0] - window[0])
+                .min(window[1] - last[0])
+                .min(last[1] - window[2])
+                .min(window[3] - last[1]);
+            let _ = field;
+            if edge < 2.0 {
+                "left-window"
+            } else {
+                "exclusion-zone"
+            }
+        }
+        StopReason::LengthLimit => "length-limit",
+        StopReason::StepLimit => "step-limit",
+        StopReason::StepUnderflow => "step-underflow",
+    }
+}
+
+fn kind_marker(kind: EquilibriumKind) -> (Marker, RGBColor) {
+    match kind {
+        EquilibriumKind::Stable => (Marker::FilledCircle, RGBColor(0, 140, 60)),
+        EquilibriumKind::Unstable => (Marker::OpenCircle, RGBColor(200, 0, 0)),
+        EquilibriumKind::Saddle => (Marker::Cross, RGBColor(0, 0, 0)),
+        EquilibriumKind::Degenerate => (Marker::Square, RGBColor(120, 60, 160)),
+    }
+}
+
+/// Compute the field, equilibria, subdomains, trajectories and the point table; write CSV and figure if asked.
+///
+/// # Errors
+/// A bad configuration file or flags, an unwritable file.
+pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
+    let resolved = args.flags.resolve(&args.config)?;
+    if !(args.test_radius > 0.0 && args.test_radius.is_finite()) {
+        return Err(Error::out_of_range("test-radius", args.test_radius, "(0, inf)").into());
+    }
+    if !(args.exclusion_factor >= 0.5 && args.exclusion_factor.is_finite()) {
+        return Err(
+            Error::out_of_range("exclusion-factor", args.exclusion_factor, "[0.5, inf)").into(),
+        );
+    }
+    if args.ode_tolerance <= 0.0 || args.ode_tolerance > 1e-2 || args.ode_tolerance.is_nan() {
+        return Err(Error::out_of_range("ode-tolerance", args.ode_tolerance, "(0, 1e-2]").into());
+    }
+    let configuration = &resolved.configuration;
+    let box_side = configuration.box_side();
+    let (centre, s) = centroid_and_extent(configuration);
+    let r_max = configuration
+        .intruders()
+        .iter()
+        .map(|i| i.radius)
+        .fold(0.0, f64::max);
+    let window = args.range.unwrap_or_else(|| {
+        let c = configuration.intruders();
+        let lo = |k: usize| c.iter().map(|i| i.center[k]).fold(f64::INFINITY, f64::min);
+        let hi = |k: usize| {
+            c.iter()
+                .map(|i| i.center[k])
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let m = 4.0 * r_max;
+        [lo(0) - m, hi(0) + m, lo(1) - m, hi(1) + m]
+    });
+    let size = args.grid.unwrap_or(DEFAULT_FIELD_GRID);
+    if size.nx > 2000 || size.ny > 2000 {
+        return Err(
+            Error::out_of_range("grid", size.nx.max(size.ny) as f64, "2..=2000 per side").into(),
+        );
+    }
+    let grid = FieldGrid::uniform(
+        (window[0], window[1]),
+        (window[2], window[3]),
+        size.nx,
+        size.ny,
+    );
+    let field = TestIntruderField::new(
+        &resolved.table,
+        configuration,
+        args.test_radius,
+        args.exclusion_factor,
+    );
+    let inside = |p: [f64; 2]| {
+        p[0] >= window[0] && p[0] <= window[1] && p[1] >= window[2] && p[1] <= window[3]
+    };
+    // Trajectories stop at the window edge as well as at the exclusion zones.
+    let force = |p: [f64; 2]| if inside(p) { field.force(p) } else { None };
+    let mut starts = Vec::new();
+    if args.trajectories == TrajectoryStarts::Ring {
+        let half = 0.5 * (window[1] - window[0]).min(window[3] - window[2]);
+        let radius = args.ring_radius.unwrap_or(0.8 * half);
+        starts.extend(ring_starts(centre, radius, args.ring_count));
+    }
+    starts.extend(args.start.iter().flatten().copied());
+    let width = (window[1] - window[0]).max(window[3] - window[2]);
+    let ode = OdeSettings {
+        relative_tolerance: args.ode_tolerance,
+        absolute_tolerance: args.ode_tolerance,
+        max_length: 4.0 * width,
+        max_step_length: width / 200.0,
+        ..OdeSettings::default()
+    };
+    let centres: Vec<[f64; 2]> = configuration.intruders().iter().map(|i| i.center).collect();
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(grid.ys.len() as u64);
+        bar.set_message("force field rows");
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let map = compute_field(
+        &force,
+        &centres,
+        box_side,
+        grid,
+        &starts,
+        &ode,
+        EQUILIBRIUM_TOLERANCE,
+        &|n| bar.inc(n),
+    );
+    bar.finish_and_clear();
+    let points = args
+        .points
+        .clone()
+        .unwrap_or_else(|| default_points(centre, s));
+    let table: Vec<PointForce> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| PointForce::new(point_name(i), p, field.force(p)))
+        .collect();
+    let mut files = Vec::new();
+    let header = field_header(args, &resolved, window, s);
+    if let Some(prefix) = &args.out {
+        let path = with_suffix(prefix, "-grid.csv");
+        let mut rows = Vec::new();
+        for (iy, &y) in map.grid.ys.iter().enumerate() {
+            for (ix, &x) in map.grid.xs.iter().enumerate() {
+                let f = map.forces[iy][ix].unwrap_or([f64::NAN, f64::NAN]);
+                let a = map.attraction[iy][ix].unwrap_or(f64::NAN);
+                rows.push(vec![
+                    x,
+                    y,
+                    f[0],
+                    f[1],
+                    f[0].hypot(f[1]),
+                    f[1].atan2(f[0]).to_degrees(),
+                    a,
+                ]);
+            }
+        }
+        let mut h = header.clone();
+        h.push("attraction: force component towards the nearest fixed intruder (> 0 attracted); NaN rows are excluded nodes".into());
+        write_table(
+            Some(&path),
+            &h,
+            &["x", "y", "f_x", "f_y", "f_abs", "angle_deg", "attraction"],
+            &rows,
+        )?;
+        files.push(path);
+        let path = with_suffix(prefix, "-equilibria.csv");
+        let mut text_rows = Vec::new();
+        for e in &map.equilibria {
+            text_rows.push(vec![
+                e.position[0].to_string(),
+                e.position[1].to_string(),
+                e.kind.to_string(),
+                e.eigenvalues[0].0.to_string(),
+                e.eigenvalues[0].1.to_string(),
+                e.eigenvalues[1].0.to_string(),
+                e.eigenvalues[1].1.to_string(),
+            ]);
+        }
+        let mut h = header.clone();
+        h.push(format!("equilibria: Newton from grid cells where both components change sign, |F| <= {EQUILIBRIUM_TOLERANCE:e}; eigenvalues of dF/dx (1/time)"));
+        crate::cli::force::write_csv(
+            &path,
+            &h,
+            &["x", "y", "kind", "eig1_re", "eig1_im", "eig2_re", "eig2_im"],
+            &text_rows,
+        )?;
+        files.push(path);
+        let path = with_suffix(prefix, "-trajectories.csv");
+        let mut text_rows = Vec::new();
+        for (i, t) in map.trajectories.iter().enumerate() {
+            let last = *t.path.points.last().unwrap_or(&t.start);
+            let stop = stop_text(t.path.stop, last, window, &field);
+            for (step, p) in t.path.points.iter().enumerate() {
+                text_rows.push(vec![
+                    i.to_string(),
+                    step.to_string(),
+                    p[0].to_string(),
+                    p[1].to_string(),
+                    stop.to_string(),
+                ]);
+            }
+        }
+        let mut h = header.clone();
+        h.push(format!(
+            "trajectories: overdamped dx/dt = F (unit mobility), Dormand-Prince 5(4), rtol = atol = {:e}; stop: why the path ended",
+            args.ode_tolerance
+        ));
+        crate::cli::force::write_csv(
+            &path,
+            &h,
+            &["trajectory", "step", "x", "y", "stop"],
+            &text_rows,
+        )?;
+        files.push(path);
+        let path = with_suffix(prefix, "-points.csv");
+        let text_rows: Vec<Vec<String>> = table
+            .iter()
+            .map(|p| {
+                vec![
+                    p.name.clone(),
+                    p.x.to_string(),
+                    p.y.to_string(),
+                    p.f_abs.to_string(),
+                    p.angle_deg.to_string(),
+                ]
+            })
+            .collect();
+        let mut h = header.clone();
+        h.push("points: |F| (T_0/r) and angle of F from +x (degrees, counter-clockwise) on the test intruder".into());
+        crate::cli::force::write_csv(
+            &path,
+            &h,
+            &["name", "x", "y", "f_abs", "angle_deg"],
+            &text_rows,
+        )?;
+        files.push(path);
+    }
+    if let Some(path) = &args.plot {
+        draw(path, args, &resolved, &field, &map, &table, window)?;
+        files.push(path.clone());
+    }
+    Ok(FieldOutput { map, table, files })
+}
+
+/// Newton acceptance: |F| at an equilibrium (T_0/r).
+pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-11;
+
+fn field_header(
+    args: &Args,
+    resolved: &crate::cli::force::Resolved,
+    window: [f64; 4],
+    s: f64,
+) -> Vec<String> {
+    let mut h = resolved.header_lines(&args.config);
+    h.push(format!(
+        "test intruder radius {} r; excluded where the centre distance to a fixed intruder < {} (R_fixed + R_test); window x in [{}, {}], y in [{}, {}] r; half-extent s = {s} r",
+        args.test_radius, args.exclusion_factor, window[0], window[1], window[2], window[3]
+    ));
+    h.push("force on the test intruder (f_x, f_y along +x/+y, T_0/r), chord rule of docs/theory.md 6.5 with the fixed intruders as obstacles".into());
+    h
+}
+
+fn draw(
+    path: &Path,
+    args: &Args,
+    resolved: &crate::cli::force::Resolved,
+    field: &TestIntruderField,
+    map: &FieldMap,
+    table: &[PointForce],
+    window: [f64; 4],
+) -> anyhow::Result<()> {
+    let nx = map.grid.xs.len();
+    let ny = map.grid.ys.len();
+    let stride = nx.max(ny).div_ceil(ARROWS_PER_SIDE).max(1);
+    let mut arrows = Vec::new();
+    for iy in (0..ny).step_by(stride) {
+        for ix in (0..nx).step_by(stride) {
+            if let Some(f) = map.forces[iy][ix] {
+                arrows.push(Arrow {
+                    base: (map.grid.xs[ix], map.grid.ys[iy]),
+                    vector: (f[0], f[1]),
+                });
+            }
+        }
+    }
+    let spacing = if nx > 1 {
+        map.grid.xs[1] - map.grid.xs[0]
+    } else {
+        1.0
+    };
+    let mut disks = Vec::new();
+    for (i, c) in resolved.configuration.intruders().iter().enumerate() {
+        disks.push(Disk {
+            center: (c.center[0], c.center[1]),
+            radius: c.radius,
+            filled: true,
+        });
+        disks.push(Disk {
+            center: (c.center[0], c.center[1]),
+            radius: field.exclusion_radius(i),
+            filled: false,
+        });
+    }
+    let mut lines = Vec::new();
+    for (i, t) in map.trajectories.iter().enumerate() {
+        lines.push(Overlay {
+            points: t.path.points.iter().map(|p| (p[0], p[1])).collect(),
+            label: if i == 0 {
+                "trajectories (overdamped)".into()
+            } else {
+                String::new()
+            },
+            dashed: false,
+            colour: RGBColor(70, 110, 200),
+        });
+    }
+    if !map.attractive_outline.is_empty() {
+        lines.push(Overlay {
+            points: segments_to_polyline(&map.attractive_outline),
+            label: "attractive subdomain boundary".into(),
+            dashed: false,
+            colour: RGBColor(220, 30, 30),
+        });
+    }
+    let mut points = Vec::new();
+    for e in &map.equilibria {
+        let (marker, colour) = kind_marker(e.kind);
+        points.push(MarkedPoint {
+            position: (e.position[0], e.position[1]),
+            text: format!(" {}", e.kind),
+            marker,
+            colour,
+        });
+    }
+    for p in table {
+        points.push(MarkedPoint {
+            position: (p.x, p.y),
+            text: format!(" {}", p.name),
+            marker: Marker::Square,
+            colour: RGBColor(90, 90, 90),
+        });
+    }
+    let point = &resolved.point;
+    let figure = FieldFigure {
+        title: format!(
+            "Force on a test intruder (R_t = {} r), phi = {}, alpha = {}, L = {} r; {:.0}% of nodes attractive",
+            args.test_radius,
+            point.packing_fraction(),
+            point.restitution(),
+            resolved.configuration.box_side(),
+            100.0 * map.attractive_fraction
+        ),
+        x_label: "x / r".into(),
+        y_label: "y / r".into(),
+        colourbar_label: "|F| (T_0/r), log scale".into(),
+        x_range: (window[0], window[1]),
+        y_range: (window[2], window[3]),
+        arrows: &arrows,
+        arrow_length: 0.8 * stride as f64 * spacing,
+        disks,
+        lines,
+        points,
+    };
+    draw_field(path, &figure)?;
+    Ok(())
+}
+
+/// Run `grancasimir field`: execute, then print the equilibria and the point table.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let output = execute(&args)?;
+    let map = &output.map;
+    let total = map.forces.iter().flatten().filter(|f| f.is_some()).count();
+    println!(
+        "field: {} x {} nodes ({} not excluded), attractive fraction {:.4} (component towards the nearest fixed intruder > 0)",
+        map.grid.xs.len(),
+        map.grid.ys.len(),
+        total,
+        map.attractive_fraction
+    );
+    println!("equilibria ({}):", map.equilibria.len());
+    for e in &map.equilibria {
+        println!(
+            "  ({:.3}, {:.3}) {} eigenvalues {:.3e}{:+.3e}i, {:.3e}{:+.3e}i",
+            e.position[0],
+            e.position[1],
+            e.kind,
+            e.eigenvalues[0].0,
+            e.eigenvalues[0].1,
+            e.eigenvalues[1].0,
+            e.eigenvalues[1].1
+        );
+    }
+    println!("points (|F| in T_0/r, angle from +x in degrees):");
+    for p in &output.table {
+        println!(
+            "  {} ({:.2}, {:.2}): |F| = {:.5}, angle = {:.1}",
+            p.name, p.x, p.y, p.f_abs, p.angle_deg
+        );
+    }
+    for f in &output.files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
 }

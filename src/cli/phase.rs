@@ -1,10 +1,756 @@
-//! The `phase` command (not yet implemented).
+//! The `phase` command: a phase-diagram slice of the sign of the pair force `F_AB` (SSW12 Fig. 4a-d) in one plane
+//! of `(phi, D_AB, alpha)`, the interface `F_AB = 0` by Brent root finding between grid nodes (docs/theory.md
+//! sections 6.3 and 7.5), dashed interfaces for other values of the fixed parameter, and the interface surface.
+
+use crate::io::csv_out::write_table;
+use crate::plot::colour::series;
+use crate::plot::heatmap::{draw_heatmap, symmetric_limit, HeatmapFigure, Overlay};
+use crate::theory::casimir::TableSettings;
+use crate::theory::maps::models::ReferencePairModel;
+use crate::theory::maps::phase::{
+    interface_only, interface_polyline, phase_slice, InterfacePoint, Parameter, PhaseSlice, Plane,
+};
+use crate::theory::maps::surface::interface_surface;
+use crate::theory::{KDependence, MeanFreePath, ModelOptions, Normalisation};
+use crate::Error;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// `NXxNY`, e.g. `60x60`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GridSize {
+    /// Nodes along x.
+    pub nx: usize,
+    /// Nodes along y.
+    pub ny: usize,
+}
+
+/// Parse `NXxNY` (both at least 2).
+///
+/// # Errors
+/// A malformed value, or fewer than 2 nodes in a direction.
+pub fn parse_grid(text: &str) -> Result<GridSize, String> {
+    let (a, b) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{text}`: expected NXxNY, e.g. 60x60"))?;
+    let nx: usize = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}`: NX is not a whole number"))?;
+    let ny: usize = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}`: NY is not a whole number"))?;
+    if nx < 2 || ny < 2 {
+        return Err(format!("`{text}`: need at least 2 nodes in each direction"));
+    }
+    Ok(GridSize { nx, ny })
+}
+
+/// Parse `a,b` with `a < b`.
+///
+/// # Errors
+/// A malformed value or `a >= b`.
+pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
+    let values = parse_list(text)?;
+    match values[..] {
+        [a, b] if a < b => Ok((a, b)),
+        [_, _] => Err(format!("`{text}`: the range must be increasing (a < b)")),
+        _ => Err(format!("`{text}`: expected two numbers a,b")),
+    }
+}
+
+/// Parse a comma-separated list of finite numbers.
+///
+/// # Errors
+/// A malformed or non-finite number.
+pub fn parse_list(text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("`{text}`: `{}` is not a finite number", s.trim()))
+        })
+        .collect()
+}
+
+/// The fixed parameter of a slice, `name=value` with name `phi`, `d` or `alpha`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fixed {
+    /// Which parameter.
+    pub parameter: Parameter,
+    /// Its value.
+    pub value: f64,
+}
+
+/// Parse `d=30`, `alpha=0.8` or `phi=0.54`.
+///
+/// # Errors
+/// An unknown name or a malformed value.
+pub fn parse_fixed(text: &str) -> Result<Fixed, String> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}`: expected NAME=VALUE, e.g. d=30"))?;
+    let parameter = match name.trim().to_ascii_lowercase().as_str() {
+        "phi" => Parameter::Phi,
+        "d" | "d_ab" => Parameter::D,
+        "alpha" => Parameter::Alpha,
+        other => return Err(format!("`{other}`: the fixed parameter is phi, d or alpha")),
+    };
+    let value = value
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("`{text}`: the value is not a finite number"))?;
+    Ok(Fixed { parameter, value })
+}
+
+/// Colour scale of the heatmap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ColourScale {
+    /// Linear, the colour limit at the 98th percentile of |F| (a few extreme cells saturate).
+    Percentile,
+    /// Symmetric logarithm: colour by sign(F) log10(1 + |F| / F_s), F_s = 1e-3 T_0/r, so small and large |F| both
+    /// show.
+    Symlog,
+}
+
+/// Quadrature of the pressure tables in a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Quadrature {
+    /// The default `TableSettings` (about 1e-6 relative).
+    Standard,
+    /// Coarser nodes for sweeps (see [`sweep_settings`]; accuracy documented there).
+    Sweep,
+}
+
+/// The coarser table settings used with `--quadrature sweep` (the default of `phase`): half the `ln k_x` cells and
+/// fewer transverse and surface nodes. Measured against [`TableSettings::default`] over the default phi-alpha
+/// slice, the force changes by at most 2e-6 T_0/r and the interface by below 1e-4 in phi (tests/it/maps.rs).
+pub fn sweep_settings() -> TableSettings {
+    TableSettings {
+        intervals: 24,
+        nodes_per_interval: 6,
+        transverse_nodes: 48,
+        surface_nodes: 24,
+    }
+}
+
+/// Model switches of `phase` (the state point and geometry are the axes, so only the model flags remain).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct PhaseModelFlags {
+    /// k dependence of the integrand: full g_ex(k) (default) or the leading G2/k^2 (docs/theory.md 9.4).
+    #[arg(long, value_enum)]
+    pub model: Option<KDependence>,
+    /// Normalisation of Eq. (2): physical (default) or literal (docs/theory.md 9.1).
+    #[arg(long, value_enum)]
+    pub normalisation: Option<Normalisation>,
+    /// Keep the local-equilibrium plateau g_eq in g (docs/theory.md 9.2; default: subtract it).
+    #[arg(long)]
+    pub no_subtract_equilibrium: bool,
+    /// Include the kick noise in the temperature equation (docs/theory.md 9.3; default off).
+    #[arg(long)]
+    pub kick_t_noise: bool,
+    /// Mean free path in the cutoff r* = max(2r, l): mean-speed (default) or thermal-speed.
+    #[arg(long, value_enum)]
+    pub mean_free_path: Option<MeanFreePath>,
+}
+
+impl PhaseModelFlags {
+    /// The model switches: defaults overridden by the flags.
+    pub fn options(&self) -> ModelOptions {
+        let mut options = ModelOptions::default();
+        if let Some(m) = self.model {
+            options.k_dependence = m;
+        }
+        if let Some(n) = self.normalisation {
+            options.normalisation = n;
+        }
+        if self.no_subtract_equilibrium {
+            options.subtract_equilibrium = false;
+        }
+        if self.kick_t_noise {
+            options.kick_temperature_noise = true;
+        }
+        if let Some(m) = self.mean_free_path {
+            options.mean_free_path = m;
+        }
+        options
+    }
+}
+
+/// Default grid: 60 x 60 nodes.
+pub const DEFAULT_GRID: GridSize = GridSize { nx: 60, ny: 60 };
+/// Default phi range.
+pub const DEFAULT_PHI_RANGE: (f64, f64) = (0.10, 0.68);
+/// Default D_AB range (r); the force vanishes at L/2 = 100.
+pub const DEFAULT_D_RANGE: (f64, f64) = (25.0, 100.0);
+/// Default alpha range.
+pub const DEFAULT_ALPHA_RANGE: (f64, f64) = (0.55, 0.98);
+/// Restitution values of the interface surface (`--surface`).
+pub const DEFAULT_SURFACE_ALPHAS: [f64; 8] = [0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95];
 
 /// Arguments of `grancasimir phase`.
-#[derive(Debug, clap::Args)]
-pub struct Args {}
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// The plane: x-y parameters, the third fixed.
+    #[arg(long, value_enum, default_value = "phi-alpha")]
+    pub plane: Plane,
+    /// The fixed parameter, NAME=VALUE (default per plane: d=30 for phi-alpha, alpha=0.8 for phi-d, phi=0.54 for
+    /// d-alpha).
+    #[arg(long, value_parser = parse_fixed)]
+    pub fixed: Option<Fixed>,
+    /// Grid NXxNY [default 60x60]; --nx/--ny override one direction.
+    #[arg(long, value_parser = parse_grid)]
+    pub grid: Option<GridSize>,
+    /// Nodes along x.
+    #[arg(long)]
+    pub nx: Option<usize>,
+    /// Nodes along y.
+    #[arg(long)]
+    pub ny: Option<usize>,
+    /// Range of phi, a,b [default 0.10,0.68].
+    #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
+    pub phi_range: Option<(f64, f64)>,
+    /// Range of D_AB (r), a,b [default 25,100].
+    #[arg(long, value_parser = parse_range)]
+    pub d_range: Option<(f64, f64)>,
+    /// Range of alpha, a,b [default 0.55,0.98].
+    #[arg(long, value_parser = parse_range)]
+    pub alpha_range: Option<(f64, f64)>,
+    /// Extra grid rows (values of the y parameter) inserted exactly into the uniform grid, so that the interface is
+    /// located at them [default: alpha = 0.6,0.7,0.8,0.9,0.95 for phi-alpha; d = 30,40,50,70,90 for phi-d (the
+    /// docs/theory.md 7.5 tables); none for d-alpha].
+    #[arg(long, value_parser = parse_list)]
+    pub rows: Option<Vec<f64>>,
+    /// Values of the fixed parameter for the dashed interfaces [default: d = 40,60 for phi-alpha; alpha = 0.6,0.7
+    /// for phi-d; phi = 0.5,0.6 for d-alpha]. Give an empty string for none.
+    #[arg(long, value_parser = parse_optional_list)]
+    pub others: Option<Vec<f64>>,
+    /// Also compute the interface surface (phi_c, d, alpha): the interfaces of the phi-d plane for alpha in
+    /// 0.6..0.95 (written to PREFIX-surface.csv).
+    #[arg(long)]
+    pub surface: bool,
+    /// Box side L (r).
+    #[arg(long, default_value_t = 200.0)]
+    pub box_side: f64,
+    /// Intruder radius R (r).
+    #[arg(long, default_value_t = 10.0)]
+    pub radius: f64,
+    /// Root tolerance of the interface (in x units).
+    #[arg(long, default_value_t = 1e-6)]
+    pub tolerance: f64,
+    /// Quadrature of the pressure tables: sweep (default; coarser, documented accuracy) or standard.
+    #[arg(long, value_enum, default_value = "sweep")]
+    pub quadrature: Quadrature,
+    /// Colour scale of the figure.
+    #[arg(long, value_enum, default_value = "percentile")]
+    pub colour_scale: ColourScale,
+    /// Model switches.
+    #[command(flatten)]
+    pub model: PhaseModelFlags,
+    /// CSV prefix: writes PREFIX-grid.csv, PREFIX-interface.csv (and PREFIX-surface.csv with --surface).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Heatmap figure (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
 
-/// Run `grancasimir phase`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`grancasimir phase` is not implemented yet")
+/// Parse a possibly empty comma-separated list (empty: no values).
+///
+/// # Errors
+/// As [`parse_list`].
+pub fn parse_optional_list(text: &str) -> Result<Vec<f64>, String> {
+    if text.trim().is_empty() || text.trim() == "none" {
+        Ok(Vec::new())
+    } else {
+        parse_list(text)
+    }
+}
+
+impl Default for Args {
+    fn default() -> Self {
+        Args {
+            plane: Plane::PhiAlpha,
+            fixed: None,
+            grid: None,
+            nx: None,
+            ny: None,
+            phi_range: None,
+            d_range: None,
+            alpha_range: None,
+            rows: None,
+            others: None,
+            surface: false,
+            box_side: 200.0,
+            radius: 10.0,
+            tolerance: 1e-6,
+            quadrature: Quadrature::Sweep,
+            colour_scale: ColourScale::Percentile,
+            model: PhaseModelFlags::default(),
+            out: None,
+            plot: None,
+        }
+    }
+}
+
+/// What `phase` computed.
+#[derive(Debug, Clone)]
+pub struct PhaseOutput {
+    /// The slice: grid, forces and the interface (solid line).
+    pub slice: PhaseSlice,
+    /// Interfaces at the other values of the fixed parameter (dashed lines): (value, points).
+    pub other_interfaces: Vec<(f64, Vec<InterfacePoint>)>,
+    /// Files written (CSV and figure).
+    pub files: Vec<PathBuf>,
+    /// The interface surface (with `--surface`): for each alpha, the phi-d interface points (x = phi, y = d).
+    pub surface: Vec<(f64, Vec<InterfacePoint>)>,
+}
+
+/// The default fixed value of a plane.
+pub fn default_fixed(plane: Plane) -> Fixed {
+    match plane {
+        Plane::PhiAlpha => Fixed {
+            parameter: Parameter::D,
+            value: 30.0,
+        },
+        Plane::PhiD => Fixed {
+            parameter: Parameter::Alpha,
+            value: 0.8,
+        },
+        Plane::DAlpha => Fixed {
+            parameter: Parameter::Phi,
+            value: 0.54,
+        },
+    }
+}
+
+fn default_rows(plane: Plane) -> Vec<f64> {
+    match plane {
+        Plane::PhiAlpha => vec![0.6, 0.7, 0.8, 0.9, 0.95],
+        Plane::PhiD => vec![30.0, 40.0, 50.0, 70.0, 90.0],
+        Plane::DAlpha => Vec::new(),
+    }
+}
+
+fn default_others(plane: Plane) -> Vec<f64> {
+    match plane {
+        Plane::PhiAlpha => vec![40.0, 60.0],
+        Plane::PhiD => vec![0.6, 0.7],
+        Plane::DAlpha => vec![0.5, 0.6],
+    }
+}
+
+/// Uniform nodes on `[a, b]` plus `extra` values inside it, sorted, duplicates (within 1e-12 of the span)
+/// removed.
+pub fn grid_with_rows(range: (f64, f64), n: usize, extra: &[f64]) -> Vec<f64> {
+    let (a, b) = range;
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| a + (b - a) * i as f64 / (n - 1).max(1) as f64)
+        .collect();
+    v.extend(extra.iter().copied().filter(|&e| e >= a && e <= b));
+    v.sort_by(f64::total_cmp);
+    let eps = 1e-12 * (b - a).abs().max(1.0);
+    v.dedup_by(|x, y| (*x - *y).abs() <= eps);
+    v
+}
+
+impl Args {
+    fn fixed_value(&self) -> anyhow::Result<f64> {
+        let (_, _, fixed) = self.plane.parameters();
+        match self.fixed {
+            None => Ok(default_fixed(self.plane).value),
+            Some(f) if f.parameter == fixed => Ok(f.value),
+            Some(f) => Err(Error::invalid(
+                "fixed",
+                format!(
+                    "plane {} fixes `{}`, not `{}` (use --fixed {}=VALUE)",
+                    self.plane.name(),
+                    fixed.key(),
+                    f.parameter.key(),
+                    fixed.key()
+                ),
+            )
+            .into()),
+        }
+    }
+
+    fn range(&self, p: Parameter) -> (f64, f64) {
+        match p {
+            Parameter::Phi => self.phi_range.unwrap_or(DEFAULT_PHI_RANGE),
+            Parameter::D => self.d_range.unwrap_or(DEFAULT_D_RANGE),
+            Parameter::Alpha => self.alpha_range.unwrap_or(DEFAULT_ALPHA_RANGE),
+        }
+    }
+
+    fn grid_size(&self) -> anyhow::Result<GridSize> {
+        let g = self.grid.unwrap_or(DEFAULT_GRID);
+        let size = GridSize {
+            nx: self.nx.unwrap_or(g.nx),
+            ny: self.ny.unwrap_or(g.ny),
+        };
+        for (name, n) in [("nx", size.nx), ("ny", size.ny)] {
+            if !(2..=2000).contains(&n) {
+                return Err(Error::out_of_range(name, n as f64, "2..=2000").into());
+            }
+        }
+        Ok(size)
+    }
+
+    /// The pair model of these arguments.
+    pub fn pair_model(&self) -> ReferencePairModel {
+        let mut model = ReferencePairModel::reference(self.model.options());
+        model.box_side = self.box_side;
+        model.radius = self.radius;
+        model.settings = match self.quadrature {
+            Quadrature::Standard => TableSettings::default(),
+            Quadrature::Sweep => sweep_settings(),
+        };
+        model
+    }
+}
+
+fn progress_bar(total: u64, message: &str) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(total);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg} [{bar:40}] {pos}/{len} nodes ({elapsed}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_message(message.to_string());
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn check_range(p: Parameter, range: (f64, f64), box_side: f64, radius: f64) -> anyhow::Result<()> {
+    let ok = match p {
+        Parameter::Phi => range.0 > 0.0 && range.1 < 0.9069,
+        Parameter::Alpha => range.0 > 0.0 && range.1 <= 1.0,
+        Parameter::D => range.0 >= 2.0 * radius + 2.0 && range.1 <= box_side - 2.0 * radius - 2.0,
+    };
+    if ok {
+        Ok(())
+    } else {
+        let allowed = match p {
+            Parameter::Phi => "(0, 0.9069)".to_string(),
+            Parameter::Alpha => "(0, 1]".to_string(),
+            Parameter::D => format!(
+                "[2R + 2, L - 2R - 2] = [{}, {}]",
+                2.0 * radius + 2.0,
+                box_side - 2.0 * radius - 2.0
+            ),
+        };
+        Err(Error::out_of_range(
+            match p {
+                Parameter::Phi => "phi-range",
+                Parameter::D => "d-range",
+                Parameter::Alpha => "alpha-range",
+            },
+            if range.0 <= 0.0 { range.0 } else { range.1 },
+            allowed,
+        )
+        .into())
+    }
+}
+
+/// Symmetric-log scale of the figure: F_s (T_0/r).
+pub const SYMLOG_SCALE: f64 = 1e-3;
+
+/// Compute the slice (and the other interfaces and the surface), write the CSVs and the figure if asked.
+///
+/// # Errors
+/// Invalid arguments, a failed computation, an unwritable file.
+pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
+    let plane = args.plane;
+    let (px, py, pf) = plane.parameters();
+    let fixed = args.fixed_value()?;
+    let size = args.grid_size()?;
+    let (rx, ry) = (args.range(px), args.range(py));
+    check_range(px, rx, args.box_side, args.radius)?;
+    check_range(py, ry, args.box_side, args.radius)?;
+    let rows = args.rows.clone().unwrap_or_else(|| default_rows(plane));
+    let xs = grid_with_rows(rx, size.nx, &[]);
+    let ys = grid_with_rows(ry, size.ny, &rows);
+    let model = args.pair_model();
+    let bar = progress_bar((xs.len() * ys.len()) as u64, "phase slice");
+    let slice = phase_slice(
+        &model,
+        plane,
+        fixed,
+        xs.clone(),
+        ys.clone(),
+        args.tolerance,
+        &|n| bar.inc(n),
+    )?;
+    bar.finish_and_clear();
+    let others = args.others.clone().unwrap_or_else(|| default_others(plane));
+    let mut other_interfaces = Vec::new();
+    for &value in &others {
+        let points = interface_only(&model, plane, value, &xs, &ys, args.tolerance)?;
+        other_interfaces.push((value, points));
+    }
+    let surface = if args.surface {
+        let phis = grid_with_rows(args.range(Parameter::Phi), size.nx, &[]);
+        let ds = grid_with_rows(args.range(Parameter::D), 16, &[]);
+        interface_surface(&model, &DEFAULT_SURFACE_ALPHAS, &phis, &ds, args.tolerance)?
+    } else {
+        Vec::new()
+    };
+    let mut files = Vec::new();
+    let header = header_lines(args, fixed, pf);
+    if let Some(prefix) = &args.out {
+        let grid_path = with_suffix(prefix, "-grid.csv");
+        let mut rows_out = Vec::with_capacity(xs.len() * ys.len());
+        for (iy, y) in slice.ys.iter().enumerate() {
+            for (ix, x) in slice.xs.iter().enumerate() {
+                rows_out.push(vec![*x, *y, slice.forces[iy][ix]]);
+            }
+        }
+        write_table(
+            Some(&grid_path),
+            &header,
+            &[px.key(), py.key(), "f"],
+            &rows_out,
+        )?;
+        files.push(grid_path);
+        let interface_path = with_suffix(prefix, "-interface.csv");
+        let mut rows_out = Vec::new();
+        for p in slice
+            .interface
+            .iter()
+            .chain(other_interfaces.iter().flat_map(|(_, v)| v.iter()))
+        {
+            let (phi, d, alpha) = plane.compose(p.x, p.y, p.fixed);
+            rows_out.push(vec![phi, d, alpha, p.branch as f64]);
+        }
+        let mut interface_header = header.clone();
+        interface_header.push(format!(
+            "interface F_AB = 0 located by Brent's method along {} in each grid row (tolerance {}); rows for {} = {} \
+             and the other values {:?} stacked",
+            px.key(),
+            args.tolerance,
+            pf.key(),
+            fixed,
+            others
+        ));
+        write_table(
+            Some(&interface_path),
+            &interface_header,
+            &["phi", "d", "alpha", "branch"],
+            &rows_out,
+        )?;
+        files.push(interface_path);
+        if args.surface {
+            let surface_path = with_suffix(prefix, "-surface.csv");
+            let mut rows_out = Vec::new();
+            for (_, points) in &surface {
+                for p in points {
+                    let (phi, d, alpha) = Plane::PhiD.compose(p.x, p.y, p.fixed);
+                    rows_out.push(vec![phi, d, alpha, p.branch as f64]);
+                }
+            }
+            let mut surface_header = header.clone();
+            surface_header.push(format!(
+                "interface surface: phi_c(d) rows of the phi-d plane for alpha in {DEFAULT_SURFACE_ALPHAS:?}"
+            ));
+            write_table(
+                Some(&surface_path),
+                &surface_header,
+                &["phi", "d", "alpha", "branch"],
+                &rows_out,
+            )?;
+            files.push(surface_path);
+        }
+    }
+    if let Some(path) = &args.plot {
+        draw(path, args, &slice, &other_interfaces)?;
+        files.push(path.clone());
+    }
+    Ok(PhaseOutput {
+        slice,
+        other_interfaces,
+        files,
+        surface,
+    })
+}
+
+/// `PREFIX` + `suffix` as a path.
+pub fn with_suffix(prefix: &Path, suffix: &str) -> PathBuf {
+    let mut s = prefix.as_os_str().to_os_string();
+    s.push(suffix);
+    PathBuf::from(s)
+}
+
+fn header_lines(args: &Args, fixed: f64, pf: Parameter) -> Vec<String> {
+    let model = args.pair_model();
+    vec![
+        format!(
+            "phase slice: plane {}, fixed {} = {}; F_AB in T_0/r (F_AB > 0 repulsion, < 0 attraction)",
+            args.plane.name(),
+            pf.key(),
+            fixed
+        ),
+        format!(
+            "geometry: reference pair, box side L = {} r, intruder radius R = {} r, d = centre distance D_AB (r)",
+            args.box_side, args.radius
+        ),
+        format!("model: {}", model.options.describe()),
+        format!("quadrature: {:?} {:?}", args.quadrature, model.settings),
+    ]
+}
+
+fn fixed_text(p: Parameter, value: f64) -> String {
+    match p {
+        Parameter::Phi => format!("phi = {value}"),
+        Parameter::D => format!("D_AB = {value} r"),
+        Parameter::Alpha => format!("alpha = {value}"),
+    }
+}
+
+fn draw(
+    path: &Path,
+    args: &Args,
+    slice: &PhaseSlice,
+    others: &[(f64, Vec<InterfacePoint>)],
+) -> anyhow::Result<()> {
+    let (px, py, pf) = args.plane.parameters();
+    let mut overlays = vec![Overlay {
+        points: interface_polyline(&slice.interface),
+        label: format!("F_AB = 0, {}", fixed_text(pf, slice.fixed)),
+        dashed: false,
+        colour: plotters::style::BLACK,
+    }];
+    for (i, (value, points)) in others.iter().enumerate() {
+        overlays.push(Overlay {
+            points: interface_polyline(points),
+            label: format!("F_AB = 0, {}", fixed_text(pf, *value)),
+            dashed: true,
+            colour: series(i + 1),
+        });
+    }
+    let (values, limit, scale_text, bar_label) = match args.colour_scale {
+        ColourScale::Percentile => {
+            let limit = symmetric_limit(&slice.forces, 0.98);
+            (
+                slice.forces.clone(),
+                limit,
+                format!("linear colour, clipped at |F| = {limit:.2e} (98th percentile)"),
+                "F_AB (T_0/r)".to_string(),
+            )
+        }
+        ColourScale::Symlog => {
+            let values: Vec<Vec<f64>> = slice
+                .forces
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|&f| f.signum() * (1.0 + f.abs() / SYMLOG_SCALE).log10())
+                        .collect()
+                })
+                .collect();
+            let limit = symmetric_limit(&values, 1.0);
+            (
+                values,
+                limit,
+                format!("symmetric-log colour, F_s = {SYMLOG_SCALE:.0e} T_0/r"),
+                "sign(F_AB) log10(1 + |F_AB|/F_s), F_AB in T_0/r".to_string(),
+            )
+        }
+    };
+    let figure = HeatmapFigure {
+        title: format!(
+            "F_AB, {}, L = {} r, R = {} r ({scale_text}); blue repulsion, red attraction",
+            fixed_text(pf, slice.fixed),
+            args.box_side,
+            args.radius
+        ),
+        x_label: px.label().to_string(),
+        y_label: py.label().to_string(),
+        colourbar_label: bar_label,
+        xs: &slice.xs,
+        ys: &slice.ys,
+        values: &values,
+        overlays,
+        limit: Some(limit),
+    };
+    draw_heatmap(path, &figure)?;
+    Ok(())
+}
+
+/// Run `grancasimir phase`: execute, then print a summary (the interface at the grid rows given by `--rows`).
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let output = execute(&args)?;
+    let (px, py, pf) = args.plane.parameters();
+    let slice = &output.slice;
+    println!(
+        "phase slice {}: {} x {} nodes, {} in [{}, {}], {} in [{}, {}], {} = {}",
+        args.plane.name(),
+        slice.xs.len(),
+        slice.ys.len(),
+        px.key(),
+        slice.xs[0],
+        slice.xs[slice.xs.len() - 1],
+        py.key(),
+        slice.ys[0],
+        slice.ys[slice.ys.len() - 1],
+        pf.key(),
+        slice.fixed
+    );
+    println!(
+        "model: {}; F_AB in T_0/r, > 0 repulsion",
+        args.model.options().describe()
+    );
+    let attractive = slice.forces.iter().flatten().filter(|f| **f < 0.0).count();
+    println!(
+        "attractive nodes: {attractive} of {}",
+        slice.xs.len() * slice.ys.len()
+    );
+    let rows = args
+        .rows
+        .clone()
+        .unwrap_or_else(|| default_rows(args.plane));
+    let print_rows = |label: &str, value: f64, points: &[InterfacePoint]| {
+        println!("interface F_AB = 0 ({label} = {value}):");
+        for &r in &rows {
+            let roots: Vec<String> = points
+                .iter()
+                .filter(|p| (p.y - r).abs() <= 1e-9 * r.abs().max(1.0))
+                .map(|p| format!("{:.4}", p.x))
+                .collect();
+            println!(
+                "  {} = {r}: {}_c = {}",
+                py.key(),
+                px.key(),
+                if roots.is_empty() {
+                    format!(
+                        "none in [{}, {}]",
+                        slice.xs[0],
+                        slice.xs[slice.xs.len() - 1]
+                    )
+                } else {
+                    roots.join(", ")
+                }
+            );
+        }
+    };
+    print_rows(pf.key(), slice.fixed, &slice.interface);
+    for (value, points) in &output.other_interfaces {
+        print_rows(pf.key(), *value, points);
+    }
+    if !output.surface.is_empty() {
+        println!("interface surface: {} alpha values", output.surface.len());
+    }
+    for f in &output.files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
 }

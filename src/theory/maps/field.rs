@@ -67,6 +67,41 @@ pub struct FieldMap {
     pub trajectories: Vec<Trajectory>,
 }
 
+/// The force on the test intruder at a named point (the form of SSW12 Table 1).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PointForce {
+    /// Point name (A, B, ...).
+    pub name: String,
+    /// x (r).
+    pub x: f64,
+    /// y (r).
+    pub y: f64,
+    /// Force component along +x (T_0/r; NaN if the point is excluded).
+    pub f_x: f64,
+    /// Force component along +y (T_0/r; NaN if the point is excluded).
+    pub f_y: f64,
+    /// |F| (T_0/r; NaN if excluded).
+    pub f_abs: f64,
+    /// Angle of F from +x, counter-clockwise, in degrees in (-180, 180] (NaN if excluded).
+    pub angle_deg: f64,
+}
+
+impl PointForce {
+    /// From a force (`None`: excluded, all force columns NaN).
+    pub fn new(name: impl Into<String>, position: [f64; 2], force: Option<[f64; 2]>) -> Self {
+        let f = force.unwrap_or([f64::NAN, f64::NAN]);
+        PointForce {
+            name: name.into(),
+            x: position[0],
+            y: position[1],
+            f_x: f[0],
+            f_y: f[1],
+            f_abs: f[0].hypot(f[1]),
+            angle_deg: f[1].atan2(f[0]).to_degrees(),
+        }
+    }
+}
+
 /// Start points evenly spaced on a circle.
 pub fn ring_starts(centre: [f64; 2], radius: f64, count: usize) -> Vec<[f64; 2]> {
     (0..count)

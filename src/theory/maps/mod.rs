@@ -4,3 +4,4 @@
 pub mod field;
 pub mod models;
 pub mod phase;
+pub mod surface;

@@ -78,6 +78,10 @@ impl Plane {
             Plane::DAlpha => (Parameter::D, Parameter::Alpha, Parameter::Phi),
         }
     }
+    /// The control parameters `(phi, d, alpha)` of the point `(x, y)` of this plane with the third at `fixed`.
+    pub fn compose(self, x: f64, y: f64, fixed: f64) -> (f64, f64, f64) {
+        point(self, x, y, fixed)
+    }
     /// Name as on the command line.
     pub fn name(self) -> &'static str {
         match self {
