@@ -85,11 +85,11 @@ pub struct Args {
     /// Trajectory start points.
     #[arg(long, value_enum, default_value = "ring")]
     pub trajectories: TrajectoryStarts,
-    /// Ring radius (r) [default: 0.8 of the half-width of the window].
+    /// Ring radius (r) [default: 0.9 of the half-width of the window].
     #[arg(long)]
     pub ring_radius: Option<f64>,
     /// Number of ring points.
-    #[arg(long, default_value_t = 24)]
+    #[arg(long, default_value_t = 48)]
     pub ring_count: usize,
     /// Extra start points, x,y;x,y;...
     #[arg(long, value_parser = parse_points, allow_hyphen_values = true)]
@@ -129,7 +129,7 @@ impl Default for Args {
             range: None,
             trajectories: TrajectoryStarts::Ring,
             ring_radius: None,
-            ring_count: 24,
+            ring_count: 48,
             start: None,
             points: None,
             ode_tolerance: 1e-6,
@@ -173,16 +173,19 @@ pub fn centroid_and_extent(configuration: &Configuration) -> ([f64; 2], f64) {
 }
 
 /// The default table points A-D around a configuration of centroid `c` and half-extent `s` (for the default
-/// square, `c = (100, 100)`, `s = 30`): A = c + (s/2, 0) inside the square on its horizontal mid-line; B = c +
-/// (0, 2s) outside the top edge on the vertical mid-line; C = c + (2s, 2s/3) outside the right edge, off the
-/// mid-line; D = c + (2s, 2s) outside a corner on the diagonal. SSW12 does not give its points; these are chosen
-/// so that symmetry fixes the angles at A (0 or 180), B (+-90) and D (45 or 225), as in SSW12 Table 1.
+/// square, `c = (100, 100)`, `s = 30`, these are A = (35, 75), B = (75, 165), C = (165, 125), D = (100, 100)):
+/// A = c + (-13s/6, -5s/6) left of the lower-left intruder, in its horizontal band; B = c + (-5s/6, 13s/6) above
+/// the upper-left intruder, in its vertical band; C = c + (13s/6, 5s/6) right of the upper-right intruder, in its
+/// horizontal band; D = c, the centre. SSW12 does not give its points. With the chord rule of docs/theory.md 6.5
+/// the force on the test intruder vanishes unless a fixed intruder shares a horizontal or vertical line with it,
+/// so A-C are placed in such bands (just outside the 3R exclusion) and D shows a force-free point.
 pub fn default_points(centre: [f64; 2], s: f64) -> Vec<[f64; 2]> {
+    let k = s / 6.0;
     vec![
-        [centre[0] + 0.5 * s, centre[1]],
-        [centre[0], centre[1] + 2.0 * s],
-        [centre[0] + 2.0 * s, centre[1] + 2.0 * s / 3.0],
-        [centre[0] + 2.0 * s, centre[1] + 2.0 * s],
+        [centre[0] - 13.0 * k, centre[1] - 5.0 * k],
+        [centre[0] - 5.0 * k, centre[1] + 13.0 * k],
+        [centre[0] + 13.0 * k, centre[1] + 5.0 * k],
+        centre,
     ]
 }
 
@@ -292,7 +295,7 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     let mut starts = Vec::new();
     if args.trajectories == TrajectoryStarts::Ring {
         let half = 0.5 * (window[1] - window[0]).min(window[3] - window[2]);
-        let radius = args.ring_radius.unwrap_or(0.8 * half);
+        let radius = args.ring_radius.unwrap_or(0.9 * half);
         starts.extend(ring_starts(centre, radius, args.ring_count));
     }
     starts.extend(args.start.iter().flatten().copied());
@@ -440,6 +443,9 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     Ok(FieldOutput { map, table, files })
 }
 
+/// At most this many equilibria are printed.
+const MAX_PRINTED: usize = 12;
+
 /// Newton acceptance: |F| at an equilibrium (T_0/r).
 pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-11;
 
@@ -500,10 +506,11 @@ fn draw(
         });
     }
     let mut lines = Vec::new();
-    for (i, t) in map.trajectories.iter().enumerate() {
+    let mut first = true;
+    for t in map.trajectories.iter().filter(|t| t.path.points.len() > 1) {
         lines.push(Overlay {
             points: t.path.points.iter().map(|p| (p[0], p[1])).collect(),
-            label: if i == 0 {
+            label: if std::mem::take(&mut first) {
                 "trajectories (overdamped)".into()
             } else {
                 String::new()
@@ -521,11 +528,19 @@ fn draw(
         });
     }
     let mut points = Vec::new();
+    let mut labelled = Vec::new();
     for e in &map.equilibria {
         let (marker, colour) = kind_marker(e.kind);
+        // Label only the first point of each kind (a legend by example); the rest carry the marker alone.
+        let text = if labelled.contains(&e.kind) {
+            String::new()
+        } else {
+            labelled.push(e.kind);
+            format!(" {} equilibrium", e.kind)
+        };
         points.push(MarkedPoint {
             position: (e.position[0], e.position[1]),
-            text: format!(" {}", e.kind),
+            text,
             marker,
             colour,
         });
@@ -541,7 +556,7 @@ fn draw(
     let point = &resolved.point;
     let figure = FieldFigure {
         title: format!(
-            "Force on a test intruder (R_t = {} r), phi = {}, alpha = {}, L = {} r; {:.0}% of nodes attractive",
+            "Test intruder R_t = {} r: phi = {}, alpha = {}, L = {} r ({:.0}% attractive)",
             args.test_radius,
             point.packing_fraction(),
             point.restitution(),
@@ -569,14 +584,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let map = &output.map;
     let total = map.forces.iter().flatten().filter(|f| f.is_some()).count();
     println!(
-        "field: {} x {} nodes ({} not excluded), attractive fraction {:.4} (component towards the nearest fixed intruder > 0)",
+        "field: {} x {} nodes ({} not excluded); attractive fraction {:.4} (component towards the nearest fixed intruder > 0), force-free fraction {:.4}",
         map.grid.xs.len(),
         map.grid.ys.len(),
         total,
-        map.attractive_fraction
+        map.attractive_fraction,
+        map.force_free_fraction
     );
-    println!("equilibria ({}):", map.equilibria.len());
-    for e in &map.equilibria {
+    let count = |k: EquilibriumKind| map.equilibria.iter().filter(|e| e.kind == k).count();
+    println!(
+        "equilibria: {} (stable {}, unstable {}, saddle {}, degenerate {}; degenerate = one zero eigenvalue, \
+         i.e. a segment of equilibria, its other eigenvalue giving the transverse stability)",
+        map.equilibria.len(),
+        count(EquilibriumKind::Stable),
+        count(EquilibriumKind::Unstable),
+        count(EquilibriumKind::Saddle),
+        count(EquilibriumKind::Degenerate)
+    );
+    for e in map.equilibria.iter().take(MAX_PRINTED) {
         println!(
             "  ({:.3}, {:.3}) {} eigenvalues {:.3e}{:+.3e}i, {:.3e}{:+.3e}i",
             e.position[0],
@@ -587,6 +612,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             e.eigenvalues[1].0,
             e.eigenvalues[1].1
         );
+    }
+    if map.equilibria.len() > MAX_PRINTED {
+        println!("  ... (all in PREFIX-equilibria.csv)");
     }
     println!("points (|F| in T_0/r, angle from +x in degrees):");
     for p in &output.table {

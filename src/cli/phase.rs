@@ -350,7 +350,13 @@ fn default_others(plane: Plane) -> Vec<f64> {
 pub fn grid_with_rows(range: (f64, f64), n: usize, extra: &[f64]) -> Vec<f64> {
     let (a, b) = range;
     let mut v: Vec<f64> = (0..n)
-        .map(|i| a + (b - a) * i as f64 / (n - 1).max(1) as f64)
+        .map(|i| {
+            if i + 1 == n {
+                b
+            } else {
+                a + (b - a) * i as f64 / (n - 1).max(1) as f64
+            }
+        })
         .collect();
     v.extend(extra.iter().copied().filter(|&e| e >= a && e <= b));
     v.sort_by(f64::total_cmp);
@@ -643,8 +649,8 @@ fn draw(
             (
                 slice.forces.clone(),
                 limit,
-                format!("linear colour, clipped at |F| = {limit:.2e} (98th percentile)"),
-                "F_AB (T_0/r)".to_string(),
+                "linear".to_string(),
+                format!("F_AB (T_0/r); linear, clipped at 98th percentile {limit:.2e}"),
             )
         }
         ColourScale::Symlog => {
@@ -661,14 +667,14 @@ fn draw(
             (
                 values,
                 limit,
-                format!("symmetric-log colour, F_s = {SYMLOG_SCALE:.0e} T_0/r"),
-                "sign(F_AB) log10(1 + |F_AB|/F_s), F_AB in T_0/r".to_string(),
+                "symmetric log".to_string(),
+                format!("sign(F_AB) log10(1 + |F_AB|/F_s), F_s = {SYMLOG_SCALE:.0e} T_0/r"),
             )
         }
     };
     let figure = HeatmapFigure {
         title: format!(
-            "F_AB, {}, L = {} r, R = {} r ({scale_text}); blue repulsion, red attraction",
+            "F_AB at {}, L = {} r, R = {} r ({scale_text} colour; blue repulsion, red attraction)",
             fixed_text(pf, slice.fixed),
             args.box_side,
             args.radius

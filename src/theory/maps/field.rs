@@ -61,6 +61,10 @@ pub struct FieldMap {
     pub attractive_outline: Vec<[(f64, f64); 2]>,
     /// Fraction of the non-excluded grid nodes where the test intruder is attracted.
     pub attractive_fraction: f64,
+    /// Fraction of the non-excluded grid nodes where the force is exactly zero (force-free plateaus: with the
+    /// chord rule of docs/theory.md 6.5 no fixed intruder shares a horizontal or vertical line with the test
+    /// intruder there, so both chords of every surface point run to its own image).
+    pub force_free_fraction: f64,
     /// Equilibrium points of the overdamped motion, with their kind.
     pub equilibria: Vec<Equilibrium>,
     /// Trajectories.
@@ -171,24 +175,32 @@ where
                 .iter()
                 .zip(row)
                 .map(|(&x, f)| {
-                    f.and_then(|f| attraction_towards_nearest([x, y], f, centres, box_side))
+                    f.filter(|f| f[0] != 0.0 || f[1] != 0.0)
+                        .and_then(|f| attraction_towards_nearest([x, y], f, centres, box_side))
                 })
                 .collect()
         })
         .collect();
-    let (mut attracted, mut total) = (0usize, 0usize);
-    for v in attraction.iter().flatten().flatten() {
-        total += 1;
-        if *v > 0.0 {
-            attracted += 1;
-        }
-    }
+    let total = forces.iter().flatten().filter(|f| f.is_some()).count();
+    let force_free = forces
+        .iter()
+        .flatten()
+        .flatten()
+        .filter(|f| f[0] == 0.0 && f[1] == 0.0)
+        .count();
+    let attracted = attraction
+        .iter()
+        .flatten()
+        .flatten()
+        .filter(|v| **v > 0.0)
+        .count();
     let attractive_outline = zero_contour(&grid.xs, &grid.ys, &attraction);
     let spacing = if grid.xs.len() > 1 {
         grid.xs[1] - grid.xs[0]
     } else {
         1.0
     };
+    // Zeros on a force-free plateau (identically zero Jacobian) are not isolated equilibria: drop them.
     let equilibria = find_equilibria(
         force,
         &grid.xs,
@@ -196,7 +208,10 @@ where
         &forces,
         equilibrium_tolerance,
         0.5 * spacing,
-    );
+    )
+    .into_iter()
+    .filter(|e| e.jacobian.iter().flatten().any(|v| *v != 0.0))
+    .collect();
     let trajectories = starts
         .par_iter()
         .map(|&s| Trajectory {
@@ -211,6 +226,11 @@ where
         attractive_outline,
         attractive_fraction: if total > 0 {
             attracted as f64 / total as f64
+        } else {
+            0.0
+        },
+        force_free_fraction: if total > 0 {
+            force_free as f64 / total as f64
         } else {
             0.0
         },
