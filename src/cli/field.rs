@@ -27,18 +27,15 @@ pub enum TrajectoryStarts {
     None,
 }
 
-/// Parse `x,y;x,y;...`.
+/// Parse one point `x,y`.
 ///
 /// # Errors
 /// A malformed pair.
-pub fn parse_points(text: &str) -> Result<Vec<[f64; 2]>, String> {
-    text.split(';')
-        .filter(|s| !s.trim().is_empty())
-        .map(|s| match parse_list(s)?[..] {
-            [x, y] => Ok([x, y]),
-            _ => Err(format!("`{s}`: expected x,y")),
-        })
-        .collect()
+pub fn parse_point(text: &str) -> Result<[f64; 2], String> {
+    match parse_list(text)?[..] {
+        [x, y] => Ok([x, y]),
+        _ => Err(format!("`{text}`: expected x,y")),
+    }
 }
 
 /// Parse `x0,x1,y0,y1` (increasing in each pair).
@@ -92,11 +89,11 @@ pub struct Args {
     #[arg(long, default_value_t = 48)]
     pub ring_count: usize,
     /// Extra start points, x,y;x,y;...
-    #[arg(long, value_parser = parse_points, allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_point, value_delimiter = ';', allow_hyphen_values = true)]
     pub start: Option<Vec<[f64; 2]>>,
     /// Table points, x,y;x,y;... named A, B, C, ... [default: four characteristic points around the
     /// configuration, see `default_points`].
-    #[arg(long, value_parser = parse_points, allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_point, value_delimiter = ';', allow_hyphen_values = true)]
     pub points: Option<Vec<[f64; 2]>>,
     /// Relative and absolute (in r) per-step tolerance of the Dormand-Prince trajectories.
     #[arg(long, default_value_t = 1e-6)]

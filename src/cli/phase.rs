@@ -128,8 +128,9 @@ pub enum Quadrature {
 }
 
 /// The coarser table settings used with `--quadrature sweep` (the default of `phase`): half the `ln k_x` cells and
-/// fewer transverse and surface nodes. Measured against [`TableSettings::default`] over the default phi-alpha
-/// slice, the force changes by at most 2e-6 T_0/r and the interface by below 1e-4 in phi (tests/it/maps.rs).
+/// fewer transverse and surface nodes, about 3.5x faster per table. Measured against [`TableSettings::default`]
+/// over the default 60 x 65 phi-alpha slice at D_AB = 30: the force differs by at most 7.3e-7 T_0/r (3.4e-4 relative
+/// where |F| > 1e-3) and the interface by at most 1.9e-6 in phi (tests/it/maps.rs pins 2e-6 and 1e-5).
 pub fn sweep_settings() -> TableSettings {
     TableSettings {
         intervals: 24,
@@ -224,11 +225,11 @@ pub struct Args {
     /// Extra grid rows (values of the y parameter) inserted exactly into the uniform grid, so that the interface is
     /// located at them [default: alpha = 0.6,0.7,0.8,0.9,0.95 for phi-alpha; d = 30,40,50,70,90 for phi-d (the
     /// docs/theory.md 7.5 tables); none for d-alpha].
-    #[arg(long, value_parser = parse_list)]
+    #[arg(long, value_delimiter = ',')]
     pub rows: Option<Vec<f64>>,
     /// Values of the fixed parameter for the dashed interfaces [default: d = 40,60 for phi-alpha; alpha = 0.6,0.7
-    /// for phi-d; phi = 0.5,0.6 for d-alpha]. Give an empty string for none.
-    #[arg(long, value_parser = parse_optional_list)]
+    /// for phi-d; phi = 0.5,0.6 for d-alpha]. `--others` without values: none.
+    #[arg(long, value_delimiter = ',', num_args = 0..)]
     pub others: Option<Vec<f64>>,
     /// Also compute the interface surface (phi_c, d, alpha): the interfaces of the phi-d plane for alpha in
     /// 0.6..0.95 (written to PREFIX-surface.csv).
@@ -258,18 +259,6 @@ pub struct Args {
     /// Heatmap figure (.png or .svg).
     #[arg(long)]
     pub plot: Option<PathBuf>,
-}
-
-/// Parse a possibly empty comma-separated list (empty: no values).
-///
-/// # Errors
-/// As [`parse_list`].
-pub fn parse_optional_list(text: &str) -> Result<Vec<f64>, String> {
-    if text.trim().is_empty() || text.trim() == "none" {
-        Ok(Vec::new())
-    } else {
-        parse_list(text)
-    }
 }
 
 impl Default for Args {

@@ -1,1 +1,323 @@
-//! Integration tests: maps.
+//! Integration tests: maps (issue 4): phase-diagram slices of the sign of F_AB (docs/theory.md 7.5) and the force
+//! field on a test intruder around the default square (docs/theory.md 6.5, 8: SSW12 Fig. 5 / Table 1).
+
+use crate::common::run_cli;
+use grancasimir::cli::{field, phase};
+use grancasimir::math::fixed_points::EquilibriumKind;
+use grancasimir::theory::maps::phase::Plane;
+use std::path::PathBuf;
+
+/// The brief's tolerance on phi_c against docs/theory.md 7.5 (three-digit table values).
+const PHI_C_TOLERANCE: f64 = 0.005;
+/// Brent tolerance used in the tests.
+const ROOT_TOLERANCE: f64 = 1e-6;
+
+fn small_phase(grid: (usize, usize)) -> phase::Args {
+    phase::Args {
+        plane: Plane::PhiAlpha,
+        grid: Some(phase::GridSize {
+            nx: grid.0,
+            ny: grid.1,
+        }),
+        others: Some(Vec::new()),
+        tolerance: ROOT_TOLERANCE,
+        ..phase::Args::default()
+    }
+}
+
+fn phi_c(points: &[grancasimir::theory::maps::phase::InterfacePoint], row: f64) -> Vec<f64> {
+    points
+        .iter()
+        .filter(|p| (p.y - row).abs() < 1e-12)
+        .map(|p| p.x)
+        .collect()
+}
+
+#[test]
+fn phase_phi_alpha_interface_matches_theory_7_5_at_the_default_rows() {
+    // A coarse 12 x 6 grid: the default rows alpha = 0.6, 0.7, 0.8, 0.9, 0.95 are inserted exactly.
+    let out = phase::execute(&small_phase((12, 6))).unwrap();
+    let slice = &out.slice;
+    for (alpha, expected) in [(0.6, 0.479), (0.7, 0.497), (0.8, 0.551)] {
+        let roots = phi_c(&slice.interface, alpha);
+        assert_eq!(roots.len(), 1, "alpha = {alpha}: {roots:?}");
+        assert!(
+            (roots[0] - expected).abs() < PHI_C_TOLERANCE,
+            "alpha = {alpha}: phi_c = {} vs {expected}",
+            roots[0]
+        );
+    }
+    // docs/theory.md 7.5: repulsive throughout below 0.68 at alpha = 0.9 and 0.95.
+    for alpha in [0.9, 0.95] {
+        assert!(phi_c(&slice.interface, alpha).is_empty());
+    }
+    assert_eq!(slice.ys.len(), 6 + 5);
+    assert!(out.files.is_empty());
+}
+
+#[test]
+fn phase_phi_d_interface_matches_theory_7_5_versus_distance() {
+    let args = phase::Args {
+        plane: Plane::PhiD,
+        grid: Some(phase::GridSize { nx: 12, ny: 4 }),
+        others: Some(Vec::new()),
+        tolerance: ROOT_TOLERANCE,
+        ..phase::Args::default()
+    };
+    let out = phase::execute(&args).unwrap();
+    for (d, expected) in [(30.0, 0.551), (40.0, 0.616), (50.0, 0.631), (70.0, 0.634)] {
+        let roots = phi_c(&out.slice.interface, d);
+        assert_eq!(roots.len(), 1, "d = {d}: {roots:?}");
+        assert!(
+            (roots[0] - expected).abs() < PHI_C_TOLERANCE,
+            "d = {d}: {} vs {expected}",
+            roots[0]
+        );
+    }
+}
+
+#[test]
+fn sweep_quadrature_agrees_with_the_standard_tables() {
+    // The documented accuracy of `--quadrature sweep` (phase::sweep_settings).
+    let coarse = phase::execute(&small_phase((10, 4))).unwrap();
+    let fine = phase::execute(&phase::Args {
+        quadrature: phase::Quadrature::Standard,
+        ..small_phase((10, 4))
+    })
+    .unwrap();
+    let max_difference = coarse
+        .slice
+        .forces
+        .iter()
+        .flatten()
+        .zip(fine.slice.forces.iter().flatten())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(max_difference < 2e-6, "{max_difference}");
+    for (a, b) in coarse.slice.interface.iter().zip(&fine.slice.interface) {
+        assert!((a.x - b.x).abs() < 1e-5, "{a:?} {b:?}");
+    }
+}
+
+#[test]
+fn phase_cli_writes_grid_interface_surface_and_figure() {
+    let dir = std::env::temp_dir().join(format!("grancasimir-maps-phase-{}", std::process::id()));
+    let prefix = dir.join("p");
+    let plot = dir.join("p.png");
+    let output = run_cli(&[
+        "phase",
+        "--plane",
+        "phi-alpha",
+        "--fixed",
+        "d=30",
+        "--grid",
+        "8x4",
+        "--others",
+        "40",
+        "--surface",
+        "--out",
+        prefix.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("alpha = 0.8: phi_c = 0.551"), "{stdout}");
+    let header = |suffix: &str| -> String {
+        let text = std::fs::read_to_string(dir.join(format!("p-{suffix}.csv"))).unwrap();
+        assert!(text.contains("# phase slice: plane phi-alpha, fixed d = 30"));
+        text.lines()
+            .find(|l| !l.starts_with('#'))
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(header("grid"), "phi,alpha,f");
+    assert_eq!(header("interface"), "phi,d,alpha,branch");
+    assert_eq!(header("surface"), "phi,d,alpha,branch");
+    assert!(std::fs::metadata(&plot).unwrap().len() > 10_000);
+    let bad = run_cli(&["phase", "--plane", "phi-alpha", "--fixed", "alpha=0.8"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("fixes `d`"));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// What the tests pin of a field on the default square.
+#[derive(Debug)]
+struct FieldSummary {
+    excluded: usize,
+    nodes: usize,
+    attracted: usize,
+    force_free: usize,
+    equilibria: usize,
+    degenerate: usize,
+    /// Degenerate equilibria whose non-zero eigenvalue is negative (stable across their segment).
+    transversally_stable: usize,
+    /// Largest distance of an attracted node from the nearest fixed centre (r).
+    attraction_reach: f64,
+    outline_segments: usize,
+    table: Vec<(String, f64, f64)>,
+}
+
+fn square_field(phi: f64) -> FieldSummary {
+    let mut args = field::Args {
+        config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/configs/square.toml"),
+        ..field::Args::default()
+    };
+    args.flags.phi = Some(phi);
+    let out = field::execute(&args).unwrap();
+    let map = &out.map;
+    let centres = [[70.0, 70.0], [130.0, 70.0], [130.0, 130.0], [70.0, 130.0]];
+    let mut summary = FieldSummary {
+        excluded: 0,
+        nodes: 0,
+        attracted: 0,
+        force_free: 0,
+        equilibria: map.equilibria.len(),
+        degenerate: 0,
+        transversally_stable: 0,
+        attraction_reach: 0.0,
+        outline_segments: map.attractive_outline.len(),
+        table: out
+            .table
+            .iter()
+            .map(|p| (p.name.clone(), p.f_abs, p.angle_deg))
+            .collect(),
+    };
+    for (iy, &y) in map.grid.ys.iter().enumerate() {
+        for (ix, &x) in map.grid.xs.iter().enumerate() {
+            summary.nodes += 1;
+            match map.forces[iy][ix] {
+                None => summary.excluded += 1,
+                Some(f) if f == [0.0, 0.0] => summary.force_free += 1,
+                Some(_) => {}
+            }
+            if map.attraction[iy][ix].is_some_and(|a| a > 0.0) {
+                summary.attracted += 1;
+                let reach = centres
+                    .iter()
+                    .map(|c| (x - c[0]).hypot(y - c[1]))
+                    .fold(f64::INFINITY, f64::min);
+                summary.attraction_reach = summary.attraction_reach.max(reach);
+            }
+        }
+    }
+    for e in &map.equilibria {
+        if e.kind == EquilibriumKind::Degenerate {
+            summary.degenerate += 1;
+            let nonzero = if e.eigenvalues[0].0 != 0.0 {
+                e.eigenvalues[0].0
+            } else {
+                e.eigenvalues[1].0
+            };
+            if nonzero < 0.0 {
+                summary.transversally_stable += 1;
+            }
+        }
+    }
+    summary
+}
+
+/// Relative tolerance on pinned forces (regression of the model, not a physical accuracy).
+const FORCE_PIN: f64 = 1e-3;
+
+#[test]
+fn square_field_at_phi_024_is_repulsive_everywhere() {
+    let s = square_field(0.24);
+    println!("{s:?}");
+    // Default square: L = 200, four R = 10 intruders at (70|130, 70|130), test intruder R = 10, 100 x 100 grid on
+    // [30, 170]^2, exclusion within 3R = 30 of each centre.
+    assert_eq!((s.nodes, s.excluded), (10_000, 5_640));
+    assert_eq!(s.attracted, 0, "entirely repulsive at phi = 0.24");
+    assert_eq!(s.outline_segments, 0);
+    // Chord rule: outside the horizontal/vertical bands of the fixed intruders the force vanishes identically.
+    assert_eq!(s.force_free, 1_912);
+    // The only zeros are the symmetry segments x = 100 and y = 100 inside the bands (one Newton point per grid
+    // row), degenerate (one zero eigenvalue) and stable across the segment.
+    assert_eq!((s.equilibria, s.degenerate), (72, 72));
+    assert_eq!(s.transversally_stable, 72);
+    let (a, b, c, d) = (&s.table[0], &s.table[1], &s.table[2], &s.table[3]);
+    assert!((a.1 / 0.00918 - 1.0).abs() < FORCE_PIN * 10.0, "{a:?}");
+    assert!((a.2.abs() - 180.0).abs() < 1e-6 && (b.2 - 90.0).abs() < 1e-6 && c.2.abs() < 1e-6);
+    assert!(
+        (a.1 - b.1).abs() < 1e-12 && (a.1 - c.1).abs() < 1e-12,
+        "square symmetry"
+    );
+    assert_eq!(d.1, 0.0, "the centre is force-free");
+}
+
+#[test]
+fn square_field_at_phi_054_has_attractive_subdomains() {
+    let s = square_field(0.54);
+    println!("{s:?}");
+    assert_eq!(s.excluded, 5_640);
+    assert_eq!(s.attracted, 464, "about 11% of the free nodes");
+    assert!(s.outline_segments > 0);
+    // The attractive subdomains hug the exclusion circles: within 3R + 6 r of a fixed centre.
+    assert!(
+        s.attraction_reach > 30.0 && s.attraction_reach < 36.0,
+        "{}",
+        s.attraction_reach
+    );
+    assert_eq!((s.equilibria, s.degenerate), (72, 72));
+    // Now the symmetry segments are unstable across (the test intruder is pulled towards a fixed one), except at
+    // the ends of the bands.
+    assert_eq!(s.transversally_stable, 4);
+    let weak = s.table[0].1;
+    assert!((weak / 0.00499 - 1.0).abs() < FORCE_PIN * 10.0, "{weak}");
+    let strong = square_field(0.24).table[0].1;
+    // SSW12 Table 1 theory: F(0.54)/F(0.24) ~ 0.1 at its points; here about 0.54 at point A.
+    assert!((weak / strong - 0.544).abs() < 0.01, "{}", weak / strong);
+}
+
+#[test]
+fn field_cli_writes_its_four_tables_and_the_figure() {
+    let dir = std::env::temp_dir().join(format!("grancasimir-maps-field-{}", std::process::id()));
+    let prefix = dir.join("f");
+    let plot = dir.join("f.svg");
+    let output = run_cli(&[
+        "field",
+        "--phi",
+        "0.54",
+        "--grid",
+        "40x40",
+        "--ring-count",
+        "8",
+        "--start",
+        "35,75;165,125",
+        "--out",
+        prefix.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let header = |suffix: &str| -> String {
+        let text = std::fs::read_to_string(dir.join(format!("f-{suffix}.csv"))).unwrap();
+        text.lines()
+            .find(|l| !l.starts_with('#'))
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(header("grid"), "x,y,f_x,f_y,f_abs,angle_deg,attraction");
+    assert_eq!(
+        header("equilibria"),
+        "x,y,kind,eig1_re,eig1_im,eig2_re,eig2_im"
+    );
+    assert_eq!(header("trajectories"), "trajectory,step,x,y,stop");
+    assert_eq!(header("points"), "name,x,y,f_abs,angle_deg");
+    let trajectories = std::fs::read_to_string(dir.join("f-trajectories.csv")).unwrap();
+    assert!(
+        trajectories.lines().any(|l| l.starts_with("9,")),
+        "10 trajectories"
+    );
+    assert!(std::fs::metadata(&plot).unwrap().len() > 10_000);
+    let _ = std::fs::remove_dir_all(dir);
+}
