@@ -192,7 +192,7 @@ fn square_field(phi: f64) -> FieldSummary {
             summary.nodes += 1;
             match map.forces[iy][ix] {
                 None => summary.excluded += 1,
-                Some(f) if f == [0.0, 0.0] => summary.force_free += 1,
+                Some([0.0, 0.0]) => summary.force_free += 1,
                 Some(_) => {}
             }
             if map.attraction[iy][ix].is_some_and(|a| a > 0.0) {
