@@ -663,7 +663,7 @@ fn draw(
     };
     let figure = HeatmapFigure {
         title: format!(
-            "F_AB at {}, L = {} r, R = {} r ({scale_text} colour; blue repulsion, red attraction)",
+            "F_AB at {}, L = {} r, R = {} r ({scale_text}; blue > 0 repulsion)",
             fixed_text(pf, slice.fixed),
             args.box_side,
             args.radius
@@ -715,6 +715,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .unwrap_or_else(|| default_rows(args.plane));
     let print_rows = |label: &str, value: f64, points: &[InterfacePoint]| {
         println!("interface F_AB = 0 ({label} = {value}):");
+        if rows.is_empty() {
+            // No listed rows: a sample of up to eight interface points.
+            let step = points.len().div_ceil(8).max(1);
+            for p in points.iter().step_by(step) {
+                println!("  {} = {:.4}: {}_c = {:.4}", py.key(), p.y, px.key(), p.x);
+            }
+            if points.is_empty() {
+                println!("  none in the slice");
+            }
+        }
         for &r in &rows {
             let roots: Vec<String> = points
                 .iter()
