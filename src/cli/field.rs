@@ -67,11 +67,11 @@ pub struct Args {
     #[command(flatten)]
     pub flags: ModelFlags,
     /// Radius of the test intruder (r).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     pub test_radius: f64,
     /// Exclusion: points closer (centre to centre) than this factor times (R_fixed + R_test) to a fixed intruder
     /// are excluded (1.5 gives 3R for equal radii: the short-range zone the theory does not describe).
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = 1.5, allow_hyphen_values = true)]
     pub exclusion_factor: f64,
     /// Grid NXxNY [default 100x100].
     #[arg(long, value_parser = parse_grid)]
