@@ -5,3 +5,4 @@ pub mod curves;
 pub mod field;
 pub mod models;
 pub mod phase;
+pub mod surface;
