@@ -6,15 +6,18 @@
 //! `DIR/data`. `--quick` uses coarse sweeps (seconds; for tests and a first look).
 
 use crate::cli::force::write_csv;
+use crate::cli::{field, phase};
 use crate::io::csv_out::write_table;
+use crate::math::fixed_points::EquilibriumKind;
 use crate::plot::lines::{render, LegendPosition, Panel, Series};
 use crate::theory::casimir::{sign_change_packing_fraction, ChainPoint};
 use crate::theory::maps::curves::{
     chain_curve, figure_1b_curves, force_against_box_side, force_against_distance,
-    force_against_temperature, linear_points, square_configuration, test_point_forces,
-    triple_comparison, LabelledCurve, TestPointForce,
+    force_against_temperature, linear_points, square_configuration, triple_comparison,
+    LabelledCurve, TestPointForce,
 };
 use crate::theory::maps::models::ReferencePairModel;
+use crate::theory::maps::phase::{InterfacePoint, Parameter, Plane};
 use crate::theory::{KDependence, ModelOptions};
 use crate::Configuration;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -102,8 +105,8 @@ impl Resolution {
                 box_sides: &[100.0, 150.0, 200.0, 300.0, 400.0, 500.0, 600.0, 800.0],
                 ac_distances: 23,
                 max_chain: 8,
-                phase_grid: (60, 40),
-                field_grid: 80,
+                phase_grid: (80, 60),
+                field_grid: 100,
             }
         }
     }
@@ -201,17 +204,16 @@ pub fn execute(args: &Args) -> anyhow::Result<ReproduceOutput> {
     }
     let resolution = Resolution::new(args.quick);
     let mut out = ReproduceOutput::default();
-    let progress = Progress::new(9);
+    let progress = Progress::new(8);
     type Step = fn(&Layout, &Resolution, &mut ReproduceOutput) -> anyhow::Result<()>;
-    let steps: [(&str, Step); 9] = [
+    let steps: [(&str, Step); 8] = [
         ("Fig. 1b: F against phi", figure_1b),
         ("phi_c of the reference pair and variants", transitions),
         ("Fig. 2: F against D_AB, T_0, L", figure_2),
         ("Fig. 3: triples", figure_3),
         ("Fig. 4a-d: phase slices", figure_4_phase),
         ("Fig. 4e: chains", figure_4e),
-        ("Fig. 5: force fields", figure_5),
-        ("Table 1", table_1),
+        ("Fig. 5 and Table 1: force fields", figure_5),
         ("done", |_, _, _| Ok(())),
     ];
     for (label, step) in steps {
@@ -802,27 +804,234 @@ fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
 
 // ------------------------------------------------------------------------------------------------- Fig. 4a-d
 
-/// Fig. 4a-d through `cli::phase::execute` (branch maps-cli). Pending until that contract is merged.
+fn phase_args(
+    plane: Plane,
+    fixed: (Parameter, f64),
+    others: Vec<f64>,
+    grid: (usize, usize),
+    name: &str,
+    layout: &Layout,
+) -> phase::Args {
+    phase::Args {
+        plane,
+        fixed: Some(phase::Fixed {
+            parameter: fixed.0,
+            value: fixed.1,
+        }),
+        grid: Some(phase::GridSize {
+            nx: grid.0,
+            ny: grid.1,
+        }),
+        others: Some(others),
+        out: Some(layout.data.join(name)),
+        plot: Some(layout.figures.join(format!("{name}.png"))),
+        ..Default::default()
+    }
+}
+
+fn first_branch_at(points: &[InterfacePoint], y: f64) -> String {
+    points
+        .iter()
+        .find(|p| p.branch == 0 && (p.y - y).abs() < 1e-9)
+        .map_or_else(|| "none".to_string(), |p| format!("{:.4}", p.x))
+}
+
+/// Fig. 4a-d through `cli::phase::execute`: the phi-d slice at alpha = 0.8 (dashed alpha = 0.7, 0.9) with the
+/// interface surface, the phi-alpha slice at D_AB = 30 (dashed D_AB = 40, 50), the d-alpha slice at phi = 0.54
+/// (dashed phi = 0.50, 0.60), and the surface drawn as phi_c against D_AB for several alpha.
 fn figure_4_phase(
-    _layout: &Layout,
-    _res: &Resolution,
+    layout: &Layout,
+    res: &Resolution,
     out: &mut ReproduceOutput,
 ) -> anyhow::Result<()> {
-    // WIRE-IN (maps-cli): phi-d at alpha = 0.8 with dashed alpha = 0.7, 0.9; phi-alpha at d = 30; d-alpha at
-    // phi = 0.54; the interface surface. Each via crate::cli::phase::execute(&phase::Args { .. }).
-    out.missing
-        .push("Fig. 4a-d (phase slices): waiting for `phase` (maps-cli)".into());
+    let grid = res.phase_grid;
+    let mut b_args = phase_args(
+        Plane::PhiD,
+        (Parameter::Alpha, 0.8),
+        vec![0.7, 0.9],
+        grid,
+        "fig4b-phi-d",
+        layout,
+    );
+    b_args.surface = true;
+    let b = phase::execute(&b_args)?;
+    let c = phase::execute(&phase_args(
+        Plane::PhiAlpha,
+        (Parameter::D, 30.0),
+        vec![40.0, 50.0],
+        grid,
+        "fig4c-phi-alpha",
+        layout,
+    ))?;
+    let d = phase::execute(&phase_args(
+        Plane::DAlpha,
+        (Parameter::Phi, 0.54),
+        vec![0.50, 0.60],
+        grid,
+        "fig4d-d-alpha",
+        layout,
+    ))?;
+    for o in [&b, &c, &d] {
+        out.files.extend(o.files.iter().cloned());
+    }
+    // Fig. 4a: the interface surface as a family of curves phi_c(D_AB), one per alpha.
+    let mut panel = Panel::new(
+        "(a) interface surface F_AB = 0: phi_c against D_AB for several alpha",
+        "centre distance D_AB / r",
+        "packing fraction phi_c",
+    )
+    .with_legend(LegendPosition::LowerRight);
+    for (i, (alpha, points)) in b.surface.iter().enumerate() {
+        let mut curve: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.branch == 0)
+            .map(|p| (p.y, p.x))
+            .collect();
+        curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if !curve.is_empty() {
+            panel = panel.with_series(Series::new(format!("alpha = {alpha}"), curve, i));
+        }
+    }
+    if !panel.series.is_empty() {
+        let png = layout.figures.join("fig4a-interface-surface.png");
+        render(&png, &[panel], (1000, 650))?;
+        out.files.push(png);
+    } else {
+        out.missing
+            .push("Fig. 4a: the interface surface has no points on this grid".into());
+    }
+    let i = &c.slice.interface;
+    out.summary.push(row(
+        "Fig. 4c: interface phi_c(alpha) at D_AB = 30 (phase slice)",
+        "the transition moves with alpha",
+        format!(
+            "alpha = 0.6: {}, 0.7: {}, 0.8: {}, 0.9: {} (theory.md 7.5: 0.479, 0.497, 0.551, none)",
+            first_branch_at(i, 0.6),
+            first_branch_at(i, 0.7),
+            first_branch_at(i, 0.8),
+            first_branch_at(i, 0.9)
+        ),
+    ));
+    let i = &b.slice.interface;
+    out.summary.push(row(
+        "Fig. 4b: interface phi_c(D_AB) at alpha = 0.8 (phase slice)",
+        "the transition moves with D_AB",
+        format!(
+            "D_AB = 30: {}, 40: {}, 50: {}, 70: {}, 90: {} (theory.md 7.5: 0.551, 0.616, 0.631, 0.634, 0.632)",
+            first_branch_at(i, 30.0),
+            first_branch_at(i, 40.0),
+            first_branch_at(i, 50.0),
+            first_branch_at(i, 70.0),
+            first_branch_at(i, 90.0)
+        ),
+    ));
+    let attractive = |s: &crate::theory::maps::phase::PhaseSlice| {
+        let all: Vec<f64> = s.forces.iter().flatten().copied().collect();
+        all.iter().filter(|f| **f < 0.0).count() as f64 / all.len().max(1) as f64
+    };
+    out.summary.push(row(
+        "Fig. 4d: d-alpha slice at phi = 0.54",
+        "near the transition zone",
+        format!(
+            "attractive fraction of the grid {:.2}; interface points {}",
+            attractive(&d.slice),
+            d.slice.interface.len()
+        ),
+    ));
     Ok(())
 }
 
 // ------------------------------------------------------------------------------------------------- Fig. 5
 
-/// Fig. 5 through `cli::field::execute` (branch maps-cli). Pending until that contract is merged.
-fn figure_5(_layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
-    // WIRE-IN (maps-cli): square configuration at phi = 0.24 and 0.54 via crate::cli::field::execute.
-    out.missing
-        .push("Fig. 5 (force fields): waiting for `field` (maps-cli)".into());
-    Ok(())
+/// The square configuration file for `field`: data/configs/square.toml when run from the repository, else a copy
+/// written into the data folder (same intruders, [`square_configuration`]).
+fn square_config_path(layout: &Layout) -> anyhow::Result<PathBuf> {
+    let repository = PathBuf::from(field::DEFAULT_CONFIG);
+    if repository.is_file() {
+        return Ok(repository);
+    }
+    let square = square_configuration()?;
+    let mut text = format!(
+        "# The square of data/configs/square.toml (written by grancasimir reproduce).\nphi = 0.24\nalpha = 0.8\nbox_side = {}\n",
+        square.box_side()
+    );
+    for i in square.intruders() {
+        text.push_str(&format!(
+            "\n[[intruder]]\nname = \"{}\"\nx = {}\ny = {}\nradius = {}\n",
+            i.name, i.center[0], i.center[1], i.radius
+        ));
+    }
+    let path = layout.data.join("square.toml");
+    std::fs::write(&path, text).map_err(|e| crate::Error::io(&path, e))?;
+    Ok(path)
+}
+
+/// Fig. 5 and Table 1 through `cli::field::execute`: the square at phi = 0.24 and 0.54 (default window, ring of
+/// trajectory starts and the default points A-D of `field`).
+fn figure_5(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let config = square_config_path(layout)?;
+    let mut tables = Vec::new();
+    for phi in [0.24, 0.54] {
+        let name = format!("fig5-field-phi{phi}");
+        let mut args = field::Args {
+            config: config.clone(),
+            test_radius: TEST_RADIUS,
+            exclusion_factor: EXCLUSION_FACTOR,
+            grid: Some(phase::GridSize {
+                nx: res.field_grid,
+                ny: res.field_grid,
+            }),
+            out: Some(layout.data.join(&name)),
+            plot: Some(layout.figures.join(format!("{name}.png"))),
+            ..Default::default()
+        };
+        args.flags.phi = Some(phi);
+        if res.field_grid < 40 {
+            args.ring_count = 8;
+        }
+        let f = field::execute(&args)?;
+        out.files.extend(f.files.iter().cloned());
+        let count =
+            |kind: EquilibriumKind| f.map.equilibria.iter().filter(|e| e.kind == kind).count();
+        let magnitudes: Vec<f64> = f
+            .map
+            .forces
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|v| v[0].hypot(v[1]))
+            .collect();
+        let largest = magnitudes.iter().copied().fold(0.0, f64::max);
+        out.summary.push(row(
+            &format!("Fig. 5 ({}): force field of the square at phi = {phi}", if phi < 0.3 { "left" } else { "right" }),
+            if phi < 0.3 {
+                "entirely repulsive; fewer equilibrium points"
+            } else {
+                "attractive subdomains around the fixed intruders; more equilibrium points"
+            },
+            format!(
+                "attractive fraction {:.3}, force-free fraction {:.3}; equilibria: {} stable, {} unstable, {} saddle, {} degenerate; max |F| = {:.2} [0.01 T_0/r]",
+                f.map.attractive_fraction,
+                f.map.force_free_fraction,
+                count(EquilibriumKind::Stable),
+                count(EquilibriumKind::Unstable),
+                count(EquilibriumKind::Saddle),
+                count(EquilibriumKind::Degenerate),
+                CENTI * largest
+            ),
+        ));
+        tables.push(
+            f.table
+                .iter()
+                .map(|p| TestPointForce {
+                    label: p.name.clone(),
+                    position: [p.x, p.y],
+                    force: p.f_abs.is_finite().then_some([p.f_x, p.f_y]),
+                })
+                .collect::<Vec<_>>(),
+        );
+    }
+    write_table_1(layout, &tables[0], &tables[1], out)
 }
 
 // ------------------------------------------------------------------------------------------------- Table 1
@@ -831,46 +1040,6 @@ fn figure_5(_layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> a
 pub const TEST_RADIUS: f64 = 10.0;
 /// Exclusion zone of Fig. 5 and Table 1: centre distance below `1.5 (R_fixed + R_test)` = 3R.
 pub const EXCLUSION_FACTOR: f64 = 1.5;
-
-/// Our points A-D of Table 1 around the square of [`square_configuration`] (SSW12 do not give theirs). With the
-/// chord rule of docs/theory.md section 6.5 a fixed intruder acts on the test intruder only when their horizontal
-/// (or vertical) strips overlap, and every point in both strips of one corner lies inside the 3R exclusion zone,
-/// so outside it the force is along x or along y (or zero). The points sample that: A and C beside the right
-/// column (in the strips of rows y = 70 and y = 130), B above corner (130, 130), D on the diagonal (no obstacle
-/// in line, F = 0), where SSW12's D has 45 degrees.
-pub fn table_1_points() -> Vec<(String, [f64; 2])> {
-    vec![
-        ("A".into(), [165.0, 80.0]),
-        ("B".into(), [130.0, 170.0]),
-        ("C".into(), [165.0, 125.0]),
-        ("D".into(), [160.0, 160.0]),
-    ]
-}
-
-fn table_1(layout: &Layout, _res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
-    let square = square_configuration()?;
-    let points = table_1_points();
-    let options = ModelOptions::default();
-    let low: Vec<TestPointForce> = test_point_forces(
-        &square,
-        0.24,
-        0.8,
-        &options,
-        TEST_RADIUS,
-        EXCLUSION_FACTOR,
-        &points,
-    )?;
-    let high: Vec<TestPointForce> = test_point_forces(
-        &square,
-        0.54,
-        0.8,
-        &options,
-        TEST_RADIUS,
-        EXCLUSION_FACTOR,
-        &points,
-    )?;
-    write_table_1(layout, &low, &high, out)
-}
 
 /// Table 1 from the point forces at phi = 0.24 (`low`) and 0.54 (`high`): CSV beside SSW12's rows, and the
 /// summary rows.
@@ -953,7 +1122,7 @@ fn write_table_1(
         })
         .collect();
     out.summary.push(row(
-        "Table 1: |F(0.54)| / |F(0.24)| at points A-D (our points)",
+        "Table 1: |F(0.54)| / |F(0.24)| at points A-D (`field` default points)",
         "theory 0.21, 0.10, 0.063, 0.005 (A-D); ~0.05-0.2",
         ratios.join(", "),
     ));
@@ -969,7 +1138,7 @@ fn write_table_1(
         ),
     ));
     out.summary.push(row(
-        "Table 1 theory rows (our points, phi = 0.24 | 0.54)",
+        "Table 1 theory rows (`field` default points, phi = 0.24 | 0.54)",
         "|F| 1.17, 2.52, 3.97, 4.32 | 0.24, 0.26, 0.25, 0.02",
         format!(
             "|F| {} | {}; theta {} | {}",

@@ -210,7 +210,13 @@ fn reproduce_quick_writes_every_file() {
         "fig1b-force-vs-phi.png",
         "fig2-control-parameters.png",
         "fig3-triples.png",
+        "fig4a-interface-surface.png",
+        "fig4b-phi-d.png",
+        "fig4c-phi-alpha.png",
+        "fig4d-d-alpha.png",
         "fig4e-chain.png",
+        "fig5-field-phi0.24.png",
+        "fig5-field-phi0.54.png",
     ] {
         let path = dir.join("figures").join(figure);
         assert!(
@@ -228,7 +234,14 @@ fn reproduce_quick_writes_every_file() {
         "fig2c-force-vs-box-side.csv",
         "fig3ab-triples.csv",
         "fig3c-sweep-c.csv",
+        "fig4b-phi-d-grid.csv",
+        "fig4b-phi-d-interface.csv",
+        "fig4b-phi-d-surface.csv",
+        "fig4c-phi-alpha-grid.csv",
+        "fig4d-d-alpha-interface.csv",
         "fig4e-chain.csv",
+        "fig5-field-phi0.24-grid.csv",
+        "fig5-field-phi0.54-points.csv",
         "table1.csv",
         "summary.md",
     ] {
@@ -240,5 +253,6 @@ fn reproduce_quick_writes_every_file() {
     );
     let summary = std::fs::read_to_string(dir.join("data/summary.md")).unwrap();
     assert!(summary.contains("| statement | SSW12 | ours |"));
+    assert!(!summary.contains("Not produced"), "{summary}");
     let _ = std::fs::remove_dir_all(&dir);
 }
