@@ -1187,6 +1187,17 @@ pub fn summary_markdown(output: &ReproduceOutput, seconds: f64, quick: bool) -> 
             cell(&r.ours)
         ));
     }
+    text.push_str(
+        "\nNotes:\n\
+         * SSW12's numbers are simulation values unless marked theory; their Eq. (2) is said to overestimate |F|.\n\
+         * The several-intruder rule (docs/theory.md section 6.5) uses horizontal and vertical chords only, so an \
+         intruder acts on another only when their horizontal or vertical strips overlap. Hence the triple on the y \
+         axis is exactly the vector sum, and a test intruder outside the 3R zones feels a force along x or y or none \
+         (SSW12's Table 1 angles of 60 and 45 degrees cannot occur; the equilibria of Fig. 5 are lines of force-free or \
+         symmetric points, classified degenerate).\n\
+         * SSW12 give neither the square of Fig. 5 nor the points A-D of Table 1: ours are data/configs/square.toml \
+         and the default points of `field`, so only the pattern of Table 1 compares.\n",
+    );
     if !output.missing.is_empty() {
         text.push_str("\nNot produced:\n");
         for m in &output.missing {
