@@ -44,3 +44,4 @@ pub mod units;
 pub use error::{Error, Result};
 pub use geometry::{Configuration, Intruder};
 pub use state_point::StatePoint;
+pub mod validation;

@@ -1,10 +1,156 @@
-//! The `validate` command (not yet implemented).
+//! The `validate` command: MD and theory side by side, with a Markdown report (docs: README "Validation").
+
+use crate::error::Error;
+use crate::validation::report::{build_report, write_report, Provenance};
+use crate::validation::run::estimate_full_seconds;
+use crate::validation::{run_plan, Mode, ValidationPlan};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 
 /// Arguments of `grancasimir validate`.
-#[derive(Debug, clap::Args)]
-pub struct Args {}
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// Quick mode (the default): a time budget of about 13 minutes of simulation, points stop early once the
+    /// sign of their force is resolved at 3 sigma.
+    #[arg(long, conflicts_with = "full")]
+    pub quick: bool,
+    /// Full mode: SSW12's statistics (12000 intervals per point); prints the estimated duration first.
+    #[arg(long)]
+    pub full: bool,
+    /// Plan file (TOML; keys of `validation::ValidationPlan`; every key optional).
+    #[arg(long)]
+    pub plan: Option<PathBuf>,
+    /// Quick-mode budget in minutes of simulation (overrides the plan).
+    #[arg(long)]
+    pub minutes: Option<f64>,
+    /// Replicas per point (overrides the plan; they run in parallel).
+    #[arg(long)]
+    pub replicas: Option<usize>,
+    /// Base seed (overrides the plan).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Output folder (default data/validation/quick or data/validation/full).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Overwrite an existing output folder.
+    #[arg(long)]
+    pub force: bool,
+}
+
+fn commit() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// UTC date and time from the system clock (civil calendar from days since the epoch).
+fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    // Howard Hinnant's civil_from_days.
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02} {:02}:{:02} UTC", rem / 3600, (rem % 3600) / 60)
+}
 
 /// Run `grancasimir validate`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`grancasimir validate` is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mode = if args.full { Mode::Full } else { Mode::Quick };
+    let mut plan = match &args.plan {
+        Some(p) => ValidationPlan::load(p)?,
+        None => ValidationPlan::default(),
+    };
+    if let Some(m) = args.minutes {
+        plan.quick_minutes = m;
+    }
+    if let Some(r) = args.replicas {
+        plan.replicas = r;
+    }
+    if let Some(s) = args.seed {
+        plan.seed = s;
+    }
+    plan.validate()?;
+    let dir = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from(match mode {
+            Mode::Quick => "data/validation/quick",
+            Mode::Full => "data/validation/full",
+        })
+    });
+    if dir.exists() && !args.force {
+        return Err(Error::OutputExists { path: dir }.into());
+    }
+    std::fs::create_dir_all(dir.join("points")).map_err(|e| Error::io(&dir, e))?;
+    let points = plan.points()?;
+    match mode {
+        Mode::Quick => eprintln!(
+            "validate (quick): {} points, about {:.1} minutes of simulation on {} replicas each; results in {}",
+            points.len(),
+            plan.quick_minutes,
+            plan.replicas,
+            dir.display()
+        ),
+        Mode::Full => {
+            eprintln!("validate (full): calibrating the engine speed ...");
+            let seconds = estimate_full_seconds(&plan)?;
+            eprintln!(
+                "validate (full): {} points x {} intervals: estimated {:.1} hours on this machine; results in {}",
+                points.len(),
+                plan.full_intervals,
+                seconds / 3600.0,
+                dir.display()
+            );
+        }
+    }
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(1000);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed_precise} ETA {eta} {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(bar)
+    } else {
+        None
+    };
+    let progress = |fraction: f64, label: &str| {
+        if let Some(b) = &bar {
+            b.set_position((fraction * 1000.0).round() as u64);
+            b.set_message(label.to_string());
+        }
+    };
+    let points_dir = dir.join("points");
+    let mut save = |p: &crate::validation::PointOutcome| -> crate::Result<()> {
+        let path = points_dir.join(format!("{}.json", p.label));
+        let text = serde_json::to_string_pretty(p).unwrap_or_default();
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+    };
+    let outcome = run_plan(&plan, mode, &progress, &mut save)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let report = build_report(&plan, &outcome)?;
+    let provenance = Provenance {
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        commit: commit(),
+        date: utc_now(),
+    };
+    let files = write_report(&dir, &plan, &outcome, &report, &provenance)?;
+    let md = crate::validation::report::markdown(&plan, &outcome, &report, &provenance);
+    println!("{md}");
+    eprintln!("wrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
+    Ok(())
 }

@@ -46,6 +46,8 @@ pub struct Series {
     pub color: usize,
     /// Dashed instead of solid.
     pub dashed: bool,
+    /// Draw each point as a filled circle instead of joining the points (for measured values).
+    pub markers: bool,
 }
 
 impl Series {
@@ -56,12 +58,19 @@ impl Series {
             segments: vec![points],
             color,
             dashed: false,
+            markers: false,
         }
     }
 
     /// Dashed line style.
     pub fn dashed(mut self) -> Self {
         self.dashed = true;
+        self
+    }
+
+    /// Draw the points as markers (filled circles), not as a line.
+    pub fn markers(mut self) -> Self {
+        self.markers = true;
         self
     }
 
@@ -76,6 +85,7 @@ impl Series {
             segments,
             color,
             dashed: false,
+            markers: false,
         }
     }
 }
@@ -303,7 +313,11 @@ macro_rules! draw_chart {
                 if points.is_empty() {
                     continue;
                 }
-                let annotation = if series.dashed {
+                let annotation = if series.markers {
+                    chart
+                        .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                        .map_err(|e| e.to_string())?
+                } else if series.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(points, 8, 5, style))
                         .map_err(|e| e.to_string())?
@@ -314,10 +328,13 @@ macro_rules! draw_chart {
                 };
                 if first && !series.label.is_empty() {
                     let dashed = series.dashed;
+                    let markers = series.markers;
                     annotation
                         .label(series.label.as_str())
                         .legend(move |(x, y)| {
-                            if dashed {
+                            if markers {
+                                PathElement::new(vec![(x + 9, y), (x + 13, y)], color.stroke_width(8))
+                            } else if dashed {
                                 PathElement::new(vec![(x, y), (x + 8, y)], style)
                             } else {
                                 PathElement::new(vec![(x, y), (x + 22, y)], style)

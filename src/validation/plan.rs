@@ -1,0 +1,231 @@
+//! The validation plan: which state points and configurations, how long, how many replicas. Readable from TOML
+//! (`grancasimir validate --plan FILE.toml`); every key has a default.
+
+use crate::error::{Error, Result};
+use crate::geometry::{Configuration, Intruder};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// How much statistics to gather.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// A time budget (default 13 minutes of simulation on all cores) spread over the points; each point stops
+    /// early once the sign of its force is resolved at 3 sigma.
+    Quick,
+    /// SSW12's statistics: `full_intervals` intervals per point (more than 1e4), with no time limit.
+    Full,
+}
+
+/// The plan. Defaults: the reference pair (L = 200, R = 10, D_AB = 30) at phi = 0.24, 0.40, 0.54, 0.60, 0.66
+/// and alpha = 0.8, structure factors at 0.24 and 0.66, and the two triples of SSW12 Fig. 3 at phi = 0.24.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ValidationPlan {
+    /// Restitution of every point.
+    pub alpha: f64,
+    /// Packing fractions of the reference-pair points.
+    pub pair_phis: Vec<f64>,
+    /// Of those, where the structure factors are sampled.
+    pub structure_phis: Vec<f64>,
+    /// Packing fraction of the triple configurations (none if empty).
+    pub triple_phis: Vec<f64>,
+    /// Box side L (r).
+    pub box_side: f64,
+    /// Intruder radius R (r).
+    pub radius: f64,
+    /// Centre distance D_AB of the pair (r).
+    pub distance: f64,
+    /// Distance of the third intruder of the triples (D on the y axis, C on the x axis), centre to centre from A.
+    pub triple_distances: [f64; 2],
+    /// Quick mode: minutes of simulation in all (split over the points by `weights`).
+    pub quick_minutes: f64,
+    /// Quick mode: target standard error of the force (T_0/r) at which a point stops early (0: none).
+    pub target_error: f64,
+    /// Full mode: intervals per point, summed over replicas.
+    pub full_intervals: usize,
+    /// Independent replicas per point (run in parallel).
+    pub replicas: usize,
+    /// Base seed; replica i of point j uses `seed + 1000 j + i`.
+    pub seed: u64,
+    /// Largest wavevector index of the structure factors (`k = 2 pi m / L`).
+    pub max_mode: usize,
+    /// Interval length tau in collisions per disk.
+    pub tau: f64,
+}
+
+impl Default for ValidationPlan {
+    fn default() -> Self {
+        ValidationPlan {
+            alpha: 0.8,
+            pair_phis: vec![0.24, 0.40, 0.54, 0.60, 0.66],
+            structure_phis: vec![0.24, 0.66],
+            triple_phis: vec![0.24],
+            box_side: 200.0,
+            radius: 10.0,
+            distance: 30.0,
+            triple_distances: [30.0, 70.0],
+            quick_minutes: 13.0,
+            target_error: 0.0,
+            full_intervals: 12_000,
+            replicas: 2,
+            seed: 1,
+            max_mode: 24,
+            tau: 250.0,
+        }
+    }
+}
+
+/// What kind of configuration a point runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PointKind {
+    /// The reference pair A-B.
+    Pair,
+    /// A, B and D on the y axis through A (SSW12 Fig. 3a).
+    TripleY,
+    /// A, B and C on the x axis on the far side of A (SSW12 Fig. 3b).
+    TripleX,
+}
+
+/// One point of the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanPoint {
+    /// Label used in files and tables, e.g. `pair-0.24`.
+    pub label: String,
+    /// The configuration kind.
+    pub kind: PointKind,
+    /// Packing fraction.
+    pub phi: f64,
+    /// Whether structure factors are sampled.
+    pub structure: bool,
+    /// Share of the quick-mode time budget.
+    pub weight: f64,
+    /// The geometry.
+    pub configuration: Configuration,
+}
+
+impl ValidationPlan {
+    /// Read a plan from TOML.
+    ///
+    /// # Errors
+    /// Unreadable file, malformed TOML, or an unknown key (named in the message).
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        toml::from_str(&text).map_err(|e| Error::Config {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })
+    }
+
+    /// Check the plan's values.
+    ///
+    /// # Errors
+    /// Out-of-range values, naming the key.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.alpha > 0.0 && self.alpha <= 1.0) {
+            return Err(Error::out_of_range("alpha", self.alpha, "0 < alpha <= 1"));
+        }
+        if self.replicas == 0 {
+            return Err(Error::out_of_range("replicas", 0.0, "replicas >= 1"));
+        }
+        if !(self.quick_minutes > 0.0) {
+            return Err(Error::out_of_range("quick_minutes", self.quick_minutes, "quick_minutes > 0"));
+        }
+        if self.full_intervals < 10 {
+            return Err(Error::out_of_range(
+                "full_intervals",
+                self.full_intervals as f64,
+                "full_intervals >= 10",
+            ));
+        }
+        if self.pair_phis.is_empty() && self.triple_phis.is_empty() {
+            return Err(Error::invalid("pair_phis", "the plan has no points"));
+        }
+        Ok(())
+    }
+
+    /// The reference pair at centre distance `distance`: A left of B on `y = L/2`.
+    pub fn pair(&self) -> Result<Configuration> {
+        Configuration::reference_pair(self.box_side, self.radius, self.distance)
+    }
+
+    fn triple(&self, kind: PointKind) -> Result<Configuration> {
+        let c = self.box_side / 2.0;
+        let a = c - self.distance / 2.0;
+        let mut intruders = vec![
+            Intruder::new("A", a, c, self.radius),
+            Intruder::new("B", c + self.distance / 2.0, c, self.radius),
+        ];
+        match kind {
+            PointKind::TripleY => intruders.push(Intruder::new("D", a, c + self.triple_distances[0], self.radius)),
+            PointKind::TripleX => {
+                let x = (a - self.triple_distances[1]).rem_euclid(self.box_side);
+                intruders.push(Intruder::new("C", x, c, self.radius));
+            }
+            PointKind::Pair => {}
+        }
+        Configuration::new(self.box_side, intruders, 1.0)
+    }
+
+    /// The points, in run order. Quick-mode weights favour the two points whose sign the issue asks to resolve
+    /// (phi = 0.24 and 0.66 get 3 shares, other pairs 1, triples 1.5).
+    ///
+    /// # Errors
+    /// An invalid geometry.
+    pub fn points(&self) -> Result<Vec<PlanPoint>> {
+        let mut points = Vec::new();
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        for &phi in &self.pair_phis {
+            let weight = if near(phi, 0.24) || near(phi, 0.66) { 3.0 } else { 1.0 };
+            points.push(PlanPoint {
+                label: format!("pair-{phi}"),
+                kind: PointKind::Pair,
+                phi,
+                structure: self.structure_phis.iter().any(|&s| near(s, phi)),
+                weight,
+                configuration: self.pair()?,
+            });
+        }
+        for &phi in &self.triple_phis {
+            for (kind, name) in [(PointKind::TripleY, "triple-y"), (PointKind::TripleX, "triple-x")] {
+                points.push(PlanPoint {
+                    label: format!("{name}-{phi}"),
+                    kind,
+                    phi,
+                    structure: false,
+                    weight: 1.5,
+                    configuration: self.triple(kind)?,
+                });
+            }
+        }
+        Ok(points)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_plan_has_the_issue_points() {
+        let plan = ValidationPlan::default();
+        plan.validate().unwrap();
+        let points = plan.points().unwrap();
+        let labels: Vec<&str> = points.iter().map(|p| p.label.as_str()).collect();
+        assert_eq!(
+            labels,
+            ["pair-0.24", "pair-0.4", "pair-0.54", "pair-0.6", "pair-0.66", "triple-y-0.24", "triple-x-0.24"]
+        );
+        let tx = &points[6].configuration;
+        assert_eq!(tx.intruders()[2].center, [15.0, 100.0]);
+        let ty = &points[5].configuration;
+        assert_eq!(ty.intruders()[2].center, [85.0, 130.0]);
+    }
+
+    #[test]
+    fn unknown_plan_key_is_named() {
+        let e = toml::from_str::<ValidationPlan>("alpah = 0.8").unwrap_err().to_string();
+        assert!(e.contains("alpah"), "{e}");
+    }
+}

@@ -1,0 +1,700 @@
+//! The theory side of a validation and the report: comparisons per point with verdicts, CSV tables, figures and
+//! a Markdown report with them embedded.
+
+use super::plan::{PointKind, ValidationPlan};
+use super::run::{PointOutcome, ValidationOutcome};
+use crate::error::{Error, Result};
+use crate::md::SeriesStatistics;
+use crate::plot::lines::{render, LegendPosition, Panel, Scale, Series};
+use crate::state_point::StatePoint;
+use crate::theory::casimir::{nonadditivity, pair_force_at, PressureTable};
+use crate::theory::{DrivenFluid, ModelOptions};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// SSW12's simulated per-interval sigma of F_x at phi = 0.66 (T_0/r).
+pub const SSW12_SIGMA: f64 = 0.244;
+/// SSW12's simulated mean force at phi = 0.66 (T_0/r).
+pub const SSW12_MEAN: f64 = -0.023;
+/// SSW12's simulated phi_c.
+pub const SSW12_PHI_C: f64 = 0.57;
+/// Agreement threshold in standard errors.
+pub const AGREEMENT_SIGMAS: f64 = 2.0;
+
+/// The theory variants compared with the MD.
+pub fn variants() -> Vec<(&'static str, ModelOptions)> {
+    let full = ModelOptions::default();
+    let small_k = ModelOptions {
+        k_dependence: crate::theory::KDependence::SmallK,
+        ..full
+    };
+    let kick = ModelOptions {
+        kick_temperature_noise: true,
+        ..full
+    };
+    vec![("full (default)", full), ("small-k", small_k), ("full + kick-T noise", kick)]
+}
+
+/// One theory value beside the MD.
+#[derive(Debug, Clone, Serialize)]
+pub struct TheoryValue {
+    /// Variant name.
+    pub variant: String,
+    /// Theory at `T_0` (T_0/r).
+    pub at_t0: f64,
+    /// Theory at the measured `T_s` (T_0/r).
+    pub at_ts: f64,
+    /// `(MD - theory at T_s) / MD standard error`.
+    pub z: f64,
+}
+
+/// Pair-force comparison at one packing fraction.
+#[derive(Debug, Clone, Serialize)]
+pub struct PairComparison {
+    /// Packing fraction.
+    pub phi: f64,
+    /// MD estimator of F_AB (T_0/r).
+    pub md: SeriesStatistics,
+    /// Per-interval sigma of F_x on A (T_0/r), as SSW12 report it.
+    pub sigma_x_a: f64,
+    /// `T_s/T_0`.
+    pub temperature_ratio: f64,
+    /// MD collision frequency over Enskog at `T_s`.
+    pub frequency_ratio: f64,
+    /// Theory values.
+    pub theory: Vec<TheoryValue>,
+    /// Verdict against the default theory (and which variant agrees if it does not).
+    pub verdict: String,
+    /// Intervals and stop cause.
+    pub intervals: usize,
+    /// Why the run stopped.
+    pub stop: String,
+}
+
+/// Structure-factor comparison at one packing fraction: normalised MD and theory values on the MD shells.
+#[derive(Debug, Clone, Serialize)]
+pub struct StructureComparison {
+    /// Packing fraction.
+    pub phi: f64,
+    /// `T_s/T_0` used to normalise.
+    pub temperature_ratio: f64,
+    /// Wavenumbers of the shells (1/r).
+    pub k: Vec<f64>,
+    /// MD `[S_nn/n, S_nT/T, S_TT n/T^2, S_par/T, S_perp/T]`.
+    pub md: Vec<[f64; 5]>,
+    /// Theory, same layout.
+    pub theory: Vec<[f64; 5]>,
+    /// Largest `|MD - theory| / |theory|` over `k r < 1`, per quantity (for S_nT relative to the largest |S_nT|).
+    pub max_relative_deviation: [f64; 5],
+}
+
+/// Names of the five normalised structure factors.
+pub const STRUCTURE_NAMES: [&str; 5] = ["S_nn/n", "S_nT/T", "S_TT n/T^2", "S_par/T", "S_perp/T"];
+
+/// A triple configuration against its pairs.
+#[derive(Debug, Clone, Serialize)]
+pub struct TripleComparison {
+    /// `triple-y` or `triple-x`.
+    pub label: String,
+    /// Packing fraction.
+    pub phi: f64,
+    /// MD force on A in the triple (x, y) with standard errors.
+    pub md_full: [SeriesStatistics; 2],
+    /// MD reference: vector sum of pair forces built from the MD pair run (x, y) and its standard error.
+    pub md_pair_sum: [(f64, f64); 2],
+    /// Theory force on A in the triple.
+    pub theory_full: [f64; 2],
+    /// Theory vector sum of the pair forces.
+    pub theory_pair_sum: [f64; 2],
+    /// Plain-language reading.
+    pub reading: String,
+}
+
+/// Everything the report states.
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidationReport {
+    /// Pair comparisons by phi.
+    pub pairs: Vec<PairComparison>,
+    /// Structure comparisons.
+    pub structure: Vec<StructureComparison>,
+    /// Triple comparisons.
+    pub triples: Vec<TripleComparison>,
+    /// MD phi_c estimate (linear interpolation of the MD means between the points where they change sign).
+    pub md_phi_c: Option<f64>,
+    /// The theory phi_c of the default model for the plan geometry.
+    pub theory_phi_c: Option<f64>,
+}
+
+fn theory_structure(fluid: &DrivenFluid, k: f64, temperature: f64) -> [f64; 5] {
+    let s = fluid.structure_factors(k);
+    let n = fluid.state_point().number_density();
+    // The theory is evaluated at T_0 = 1; S_nn is T-independent and the others scale with T as their units say.
+    let t0 = fluid.temperature();
+    let scale = temperature / t0;
+    [
+        s.s_nn / n,
+        s.s_nt * scale / temperature,
+        s.s_tt * scale * scale * n / (temperature * temperature),
+        s.s_par * scale / temperature,
+        s.s_perp * scale / temperature,
+    ]
+}
+
+/// Compare the MD structure factors of a point with the theory at its `(phi, alpha)` and measured `T_s`.
+///
+/// # Errors
+/// An invalid state point.
+pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureComparison>> {
+    let Some(s) = &point.structure else {
+        return Ok(None);
+    };
+    let state = StatePoint::new(point.phi, point.alpha)?;
+    let fluid = DrivenFluid::new(&state, &ModelOptions::default())?;
+    let t = point.temperature_ratio.mean;
+    let n = state.number_density();
+    let mut md = Vec::new();
+    let mut theory = Vec::new();
+    let mut ks = Vec::new();
+    for (i, &k) in s.k.iter().enumerate() {
+        ks.push(k);
+        md.push([
+            s.density_density[i] / n,
+            s.density_temperature[i] / t,
+            s.temperature_temperature[i] * n / (t * t),
+            s.longitudinal[i] / t,
+            s.transverse[i] / t,
+        ]);
+        theory.push(theory_structure(&fluid, k, t));
+    }
+    let mut max_rel = [0.0f64; 5];
+    let snt_scale = theory.iter().map(|v| v[1].abs()).fold(0.0, f64::max).max(1e-300);
+    for ((k, m), th) in ks.iter().zip(&md).zip(&theory) {
+        if *k >= 1.0 {
+            continue;
+        }
+        for q in 0..5 {
+            let denominator = if q == 1 { snt_scale } else { th[q].abs().max(1e-300) };
+            max_rel[q] = max_rel[q].max((m[q] - th[q]).abs() / denominator);
+        }
+    }
+    Ok(Some(StructureComparison {
+        phi: point.phi,
+        temperature_ratio: t,
+        k: ks,
+        md,
+        theory,
+        max_relative_deviation: max_rel,
+    }))
+}
+
+fn verdict(md: &SeriesStatistics, theory: &[TheoryValue]) -> String {
+    let significance = if md.standard_error > 0.0 { md.mean.abs() / md.standard_error } else { 0.0 };
+    let default = &theory[0];
+    let mut text = if default.z.abs() <= AGREEMENT_SIGMAS {
+        format!("agrees with the default theory within {AGREEMENT_SIGMAS} sigma (z = {:+.2})", default.z)
+    } else {
+        let agreeing: Vec<&str> =
+            theory.iter().skip(1).filter(|t| t.z.abs() <= AGREEMENT_SIGMAS).map(|t| t.variant.as_str()).collect();
+        let others = if agreeing.is_empty() {
+            "no variant agrees".to_string()
+        } else {
+            format!("{} agrees within {AGREEMENT_SIGMAS} sigma", agreeing.join(", "))
+        };
+        format!("differs from the default theory by {:+.2} sigma; {others}", default.z)
+    };
+    let _ = write!(
+        text,
+        "; MD sign {} at {:.1} sigma",
+        if significance >= 3.0 { "resolved" } else { "not resolved" },
+        significance
+    );
+    text
+}
+
+/// Compare the MD pair force of a point with every theory variant.
+///
+/// # Errors
+/// An invalid state point or geometry.
+pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Option<PairComparison>> {
+    let Some(md) = point.pair_force else {
+        return Ok(None);
+    };
+    let configuration = plan.pair()?;
+    let t = point.temperature_ratio.mean;
+    let mut theory = Vec::new();
+    for (name, options) in variants() {
+        let at_t0 = pair_force_at(&configuration, point.phi, point.alpha, &options)?;
+        let at_ts = at_t0 * t;
+        let z = if md.standard_error > 0.0 { (md.mean - at_ts) / md.standard_error } else { f64::NAN };
+        theory.push(TheoryValue {
+            variant: name.to_string(),
+            at_t0,
+            at_ts,
+            z,
+        });
+    }
+    let omega_ts = point.enskog_collision_frequency * t.sqrt();
+    Ok(Some(PairComparison {
+        phi: point.phi,
+        md,
+        sigma_x_a: point.forces[0].force_x.sigma,
+        temperature_ratio: t,
+        frequency_ratio: point.collision_frequency.mean / omega_ts,
+        verdict: verdict(&md, &theory),
+        theory,
+        intervals: point.intervals,
+        stop: point.stop.to_string(),
+    }))
+}
+
+fn compare_triple(plan: &ValidationPlan, triple: &PointOutcome, pair: Option<&PointOutcome>) -> Result<TripleComparison> {
+    let configuration = match triple.kind {
+        PointKind::TripleY | PointKind::TripleX => plan.points()?.into_iter().find(|p| p.label == triple.label),
+        PointKind::Pair => None,
+    }
+    .ok_or_else(|| Error::invalid("plan", format!("no triple named {}", triple.label)))?
+    .configuration;
+    let state = StatePoint::new(triple.phi, triple.alpha)?;
+    let fluid = DrivenFluid::new(&state, &ModelOptions::default())?;
+    let table = PressureTable::new(&fluid, configuration.box_side())?;
+    let theory = nonadditivity(&table, &configuration, 0)?;
+    let t = triple.temperature_ratio.mean;
+    // MD pair sum from the pair run: on A, the AB pair gives (-F_AB, 0); the AD pair (D above A) by symmetry
+    // (0, -F_AB); the AC pair (C at distance 70 on the far side) is not simulated: for the x triple we compare
+    // F_A,BC with F_AB itself, as SSW12 do.
+    let (f, se) = pair.and_then(|p| p.pair_force).map_or((f64::NAN, f64::NAN), |s| (s.mean, s.standard_error));
+    let (md_pair_sum, reading) = match triple.kind {
+        PointKind::TripleY => {
+            let full = [triple.forces[0].force_x, triple.forces[0].force_y];
+            let dx = full[0].mean - -f;
+            let dy = full[1].mean - -f;
+            let sx = full[0].standard_error.hypot(se);
+            let sy = full[1].standard_error.hypot(se);
+            (
+                [(-f, se), (-f, se)],
+                format!(
+                    "F_A,BD - (F_AB + F_AD): x {:+.4} +- {:.4}, y {:+.4} +- {:.4} T_0/r ({:.1} and {:.1} sigma); theory \
+                     difference ({:+.5}, {:+.5})",
+                    dx,
+                    sx,
+                    dy,
+                    sy,
+                    dx.abs() / sx,
+                    dy.abs() / sy,
+                    theory.full[0] - theory.pair_sum[0],
+                    theory.full[1] - theory.pair_sum[1]
+                ),
+            )
+        }
+        _ => {
+            let full_x = triple.forces[0].force_x;
+            // Paper convention along AB: F_A,BC = -f_x(A).
+            let d = -full_x.mean - f;
+            let s = full_x.standard_error.hypot(se);
+            (
+                [(-f, se), (0.0, 0.0)],
+                format!(
+                    "F_A,BC = {:+.4} +- {:.4} against F_AB = {:+.4} +- {:.4} T_0/r: difference {:+.4} ({:.1} sigma); \
+                     theory F_A,BC = {:+.5} against F_AB = {:+.5}",
+                    -full_x.mean,
+                    full_x.standard_error,
+                    f,
+                    se,
+                    d,
+                    d.abs() / s,
+                    -theory.full[0],
+                    -theory.pairs[0].force[0]
+                ),
+            )
+        }
+    };
+    Ok(TripleComparison {
+        label: triple.label.clone(),
+        phi: triple.phi,
+        md_full: [triple.forces[0].force_x, triple.forces[0].force_y],
+        md_pair_sum,
+        theory_full: [theory.full[0] * t, theory.full[1] * t],
+        theory_pair_sum: [theory.pair_sum[0] * t, theory.pair_sum[1] * t],
+        reading,
+    })
+}
+
+/// Build the comparisons of a finished (or partial) validation.
+///
+/// # Errors
+/// An invalid state point or geometry in the plan.
+pub fn build_report(plan: &ValidationPlan, outcome: &ValidationOutcome) -> Result<ValidationReport> {
+    let mut pairs = Vec::new();
+    let mut structure = Vec::new();
+    let mut triples = Vec::new();
+    for p in &outcome.points {
+        if let Some(c) = compare_pair(plan, p)? {
+            pairs.push(c);
+        }
+        if let Some(s) = compare_structure(p)? {
+            structure.push(s);
+        }
+    }
+    for p in outcome.points.iter().filter(|p| p.kind != PointKind::Pair) {
+        let pair = outcome
+            .points
+            .iter()
+            .find(|q| q.kind == PointKind::Pair && (q.phi - p.phi).abs() < 1e-12);
+        triples.push(compare_triple(plan, p, pair)?);
+    }
+    pairs.sort_by(|a, b| a.phi.total_cmp(&b.phi));
+    let md_phi_c = pairs.windows(2).find_map(|w| {
+        let (a, b) = (&w[0], &w[1]);
+        ((a.md.mean > 0.0) != (b.md.mean > 0.0))
+            .then(|| a.phi + (b.phi - a.phi) * a.md.mean / (a.md.mean - b.md.mean))
+    });
+    let theory_phi_c = crate::theory::casimir::sign_change_packing_fraction(
+        &plan.pair()?,
+        plan.alpha,
+        &ModelOptions::default(),
+        0.3,
+        0.68,
+        1e-5,
+    )
+    .ok();
+    Ok(ValidationReport {
+        pairs,
+        structure,
+        triples,
+        md_phi_c,
+        theory_phi_c,
+    })
+}
+
+fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -> Result<()> {
+    let configuration = plan.pair()?;
+    let phis: Vec<f64> = (0..=58).map(|i| 0.10 + 0.01 * i as f64).collect();
+    let mut panel = Panel::new(
+        format!("pair force, L = {}, R = {}, D_AB = {}, alpha = {}", plan.box_side, plan.radius, plan.distance, plan.alpha),
+        "packing fraction phi",
+        "F_AB (T_s/r)   (> 0 repulsion)",
+    )
+    .with_legend(LegendPosition::LowerLeft);
+    for (i, (name, options)) in variants().into_iter().enumerate() {
+        let curve: Vec<(f64, f64)> = phis
+            .iter()
+            .filter_map(|&phi| pair_force_at(&configuration, phi, plan.alpha, &options).ok().map(|f| (phi, f)))
+            .collect();
+        let series = Series::new(format!("theory: {name}"), curve, i);
+        panel = panel.with_series(if i == 0 { series } else { series.dashed() });
+    }
+    panel = panel.with_series(Series::new("", vec![(0.10, 0.0), (0.68, 0.0)], 7));
+    // MD in units of T_s/r (the theory curves are at T = 1), with 2-sigma bars.
+    let points: Vec<(f64, f64)> =
+        report.pairs.iter().map(|p| (p.phi, p.md.mean / p.temperature_ratio)).collect();
+    let bars: Vec<Vec<(f64, f64)>> = report
+        .pairs
+        .iter()
+        .map(|p| {
+            let (m, e) = (p.md.mean / p.temperature_ratio, 2.0 * p.md.standard_error / p.temperature_ratio);
+            vec![(p.phi, m - e), (p.phi, m + e)]
+        })
+        .collect();
+    panel = panel
+        .with_series(Series::from_segments("MD +- 2 sigma", bars, 6))
+        .with_series(Series::new("MD mean", points, 6).markers());
+    render(path, &[panel], (1000, 680))
+}
+
+fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
+    let mut panels = Vec::new();
+    for s in &report.structure {
+        let mut panel = Panel::new(
+            format!("phi = {}: MD (dots) against theory (lines)", s.phi),
+            "k r",
+            "normalised structure factor",
+        )
+        .with_scales(Scale::Log, Scale::Log)
+        .with_legend(LegendPosition::UpperRight);
+        for (q, name) in STRUCTURE_NAMES.iter().enumerate() {
+            let sign = if q == 1 { -1.0 } else { 1.0 };
+            let label = if q == 1 { "-S_nT/T".to_string() } else { (*name).to_string() };
+            let dense: Vec<(f64, f64)> = s.k.iter().zip(&s.theory).map(|(&k, t)| (k, sign * t[q])).collect();
+            let md: Vec<(f64, f64)> = s.k.iter().zip(&s.md).map(|(&k, m)| (k, sign * m[q])).collect();
+            panel = panel
+                .with_series(Series::new(format!("{label} theory"), dense, q))
+                .with_series(Series::new("", md, q).markers());
+        }
+        panels.push(panel);
+    }
+    if panels.is_empty() {
+        return Ok(());
+    }
+    let width = 80 + 720 * panels.len() as u32;
+    render(path, &panels, (width, 640))
+}
+
+fn write_csv(path: &Path, header: &[String], columns: &[&str], rows: Vec<Vec<String>>) -> Result<()> {
+    let mut text = String::new();
+    for h in header {
+        let _ = writeln!(text, "# {h}");
+    }
+    let _ = writeln!(text, "{}", columns.join(","));
+    for r in rows {
+        let _ = writeln!(text, "{}", r.join(","));
+    }
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+}
+
+/// Provenance recorded in every file.
+#[derive(Debug, Clone, Serialize)]
+pub struct Provenance {
+    /// The command line.
+    pub command: String,
+    /// The git commit, if known.
+    pub commit: String,
+    /// UTC date and time.
+    pub date: String,
+}
+
+/// Write `report.md`, `forces.csv`, `structure-phi*.csv`, `triples.csv`, `report.json` and the figures into
+/// `dir`. Returns the files written.
+///
+/// # Errors
+/// Unwritable files or failing figures.
+pub fn write_report(
+    dir: &Path,
+    plan: &ValidationPlan,
+    outcome: &ValidationOutcome,
+    report: &ValidationReport,
+    provenance: &Provenance,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut files = Vec::new();
+    let header = vec![
+        format!("grancasimir {} validate ({:?} mode)", env!("CARGO_PKG_VERSION"), outcome.mode),
+        format!("command: {}", provenance.command),
+        format!("commit: {}  date: {}", provenance.commit, provenance.date),
+        "forces in T_0/r (theory at_ts = theory at T_0 times T_s/T_0); F_AB > 0 is repulsion; errors are 1 standard error (block averaging)".to_string(),
+    ];
+    // Forces.
+    let path = dir.join("forces.csv");
+    let mut columns = vec![
+        "phi", "intervals", "t_s_over_t_0", "frequency_over_enskog", "md_f_ab", "md_stderr", "md_sigma_x_a",
+    ];
+    let names = ["full", "small_k", "kick_t"];
+    let theory_columns: Vec<String> = names
+        .iter()
+        .flat_map(|n| [format!("theory_{n}_t0"), format!("theory_{n}_ts"), format!("z_{n}")])
+        .collect();
+    columns.extend(theory_columns.iter().map(String::as_str));
+    let rows = report
+        .pairs
+        .iter()
+        .map(|p| {
+            let mut r = vec![
+                p.phi.to_string(),
+                p.intervals.to_string(),
+                p.temperature_ratio.to_string(),
+                p.frequency_ratio.to_string(),
+                p.md.mean.to_string(),
+                p.md.standard_error.to_string(),
+                p.sigma_x_a.to_string(),
+            ];
+            for t in &p.theory {
+                r.extend([t.at_t0.to_string(), t.at_ts.to_string(), t.z.to_string()]);
+            }
+            r
+        })
+        .collect();
+    write_csv(&path, &header, &columns, rows)?;
+    files.push(path);
+    for s in &report.structure {
+        let path = dir.join(format!("structure-phi{}.csv", s.phi));
+        let columns = [
+            "k", "md_s_nn_over_n", "md_s_nt_over_t", "md_s_tt_n_over_t2", "md_s_par_over_t", "md_s_perp_over_t",
+            "theory_s_nn_over_n", "theory_s_nt_over_t", "theory_s_tt_n_over_t2", "theory_s_par_over_t",
+            "theory_s_perp_over_t",
+        ];
+        let rows = s
+            .k
+            .iter()
+            .zip(s.md.iter().zip(&s.theory))
+            .map(|(k, (m, t))| {
+                let mut r = vec![k.to_string()];
+                r.extend(m.iter().map(|v| v.to_string()));
+                r.extend(t.iter().map(|v| v.to_string()));
+                r
+            })
+            .collect();
+        let mut h = header.clone();
+        h.push(format!("T_s/T_0 = {} (normalisation uses T_s); theory is the default model", s.temperature_ratio));
+        write_csv(&path, &h, &columns, rows)?;
+        files.push(path);
+    }
+    let force_png = dir.join("force-vs-phi.png");
+    if !report.pairs.is_empty() {
+        force_figure(plan, report, &force_png)?;
+        files.push(force_png.clone());
+    }
+    let structure_png = dir.join("structure.png");
+    if !report.structure.is_empty() {
+        structure_figure(report, &structure_png)?;
+        files.push(structure_png.clone());
+    }
+    let json = dir.join("report.json");
+    let body = serde_json::json!({
+        "provenance": provenance,
+        "plan": plan,
+        "outcome": outcome,
+        "report": report,
+    });
+    std::fs::write(&json, serde_json::to_string_pretty(&body).unwrap_or_default()).map_err(|e| Error::io(&json, e))?;
+    files.push(json);
+    let md = dir.join("report.md");
+    std::fs::write(&md, markdown(plan, outcome, report, provenance)).map_err(|e| Error::io(&md, e))?;
+    files.push(md);
+    Ok(files)
+}
+
+/// The Markdown report.
+pub fn markdown(
+    plan: &ValidationPlan,
+    outcome: &ValidationOutcome,
+    report: &ValidationReport,
+    provenance: &Provenance,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Validation: theory against MD ({:?} mode)\n", outcome.mode);
+    let _ = writeln!(
+        s,
+        "Command `{}`, commit `{}`, {}. Wall time {:.0} s. Reference pair L = {}, R = {}, D_AB = {}, alpha = {}, \
+         tau = {} collisions per disk, {} replicas per point. Forces in T_0/r, F_AB > 0 repulsion, errors are one \
+         standard error (block averaging); the theory is multiplied by the measured T_s/T_0 before comparing \
+         (F is proportional to T). phi is the packing fraction of the free area (box minus intruders).\n",
+        provenance.command,
+        provenance.commit,
+        provenance.date,
+        outcome.wall_seconds,
+        plan.box_side,
+        plan.radius,
+        plan.distance,
+        plan.alpha,
+        plan.tau,
+        plan.replicas
+    );
+    let _ = writeln!(s, "## Pair force against phi\n");
+    let _ = writeln!(
+        s,
+        "| phi | intervals | T_s/T_0 | omega/omega_E(T_s) | MD F_AB | MD sigma(F_x, A) | full | small-k | kick-T | verdict |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for p in &report.pairs {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.4} | {:.4} | {:+.4} +- {:.4} | {:.3} | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {} ({}) |",
+            p.phi,
+            p.intervals,
+            p.temperature_ratio,
+            p.frequency_ratio,
+            p.md.mean,
+            p.md.standard_error,
+            p.sigma_x_a,
+            p.theory[0].at_ts,
+            p.theory[0].z,
+            p.theory[1].at_ts,
+            p.theory[1].z,
+            p.theory[2].at_ts,
+            p.theory[2].z,
+            p.verdict,
+            p.stop
+        );
+    }
+    let _ = writeln!(s, "\nTheory columns: value at T_s (z = (MD - theory)/stderr).\n");
+    let _ = writeln!(s, "![force against phi](force-vs-phi.png)\n");
+    let _ = writeln!(s, "## Headline numbers against SSW12\n");
+    match report.md_phi_c {
+        Some(c) => {
+            let _ = writeln!(
+                s,
+                "* MD phi_c estimate (sign change of the MD means, linear interpolation): {c:.3}; SSW12's simulation: \
+                 ~{SSW12_PHI_C}; default theory: {}. The MD estimate is only as good as the significance of the two \
+                 bracketing means (table above).",
+                report.theory_phi_c.map_or("none".into(), |v| format!("{v:.3}"))
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "* MD phi_c: the MD means do not change sign across the points; SSW12's simulation: ~{SSW12_PHI_C}; \
+                 default theory: {}.",
+                report.theory_phi_c.map_or("none".into(), |v| format!("{v:.3}"))
+            );
+        }
+    }
+    if let Some(p) = report.pairs.iter().find(|p| (p.phi - 0.66).abs() < 1e-9) {
+        let _ = writeln!(
+            s,
+            "* phi = 0.66: per-interval sigma of F_x on A = {:.3} T_0/r (SSW12: {SSW12_SIGMA}); mean F_AB = {:+.4} +- \
+             {:.4} T_0/r (SSW12: {SSW12_MEAN}; default theory at T_s {:+.4}).",
+            p.sigma_x_a, p.md.mean, p.md.standard_error, p.theory[0].at_ts
+        );
+    }
+    for p in &report.pairs {
+        let _ = writeln!(s, "* phi = {}: T_s/T_0 = {:.4}, collision frequency / Enskog(T_s) = {:.4}.", p.phi, p.temperature_ratio, p.frequency_ratio);
+    }
+    if !report.structure.is_empty() {
+        let _ = writeln!(s, "\n## Structure factors\n");
+        let _ = writeln!(
+            s,
+            "Largest relative deviation of MD from the default theory for k r < 1 (S_nT: relative to its largest \
+             theory value), on the MD wavevector shells k = 2 pi |m| / L, normalised with the measured T_s. MD \
+             values carry sampling noise (no error bars are estimated for them); the smallest shells are the \
+             noisiest. The pair runs sample them, so the two intruders are present.\n"
+        );
+        let _ = writeln!(s, "| phi | shells | {} |", STRUCTURE_NAMES.join(" | "));
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+        for c in &report.structure {
+            let n = c.k.iter().filter(|&&k| k < 1.0).count();
+            let cells: Vec<String> = c.max_relative_deviation.iter().map(|v| format!("{v:.3}")).collect();
+            let _ = writeln!(s, "| {} | {} | {} |", c.phi, n, cells.join(" | "));
+        }
+        let _ = writeln!(s, "\nAt the smallest shells:\n");
+        let _ = writeln!(s, "| phi | k r | MD S_nn/n | theory | MD S_par/T | theory | MD S_perp/T | theory |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        for c in &report.structure {
+            for i in 0..c.k.len().min(3) {
+                let _ = writeln!(
+                    s,
+                    "| {} | {:.4} | {:.4} | {:.4} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                    c.phi, c.k[i], c.md[i][0], c.theory[i][0], c.md[i][3], c.theory[i][3], c.md[i][4], c.theory[i][4]
+                );
+            }
+        }
+        let _ = writeln!(s, "\n![structure factors](structure.png)\n");
+    }
+    if !report.triples.is_empty() {
+        let _ = writeln!(s, "## Triples (SSW12 Fig. 3)\n");
+        for t in &report.triples {
+            let _ = writeln!(
+                s,
+                "* {} at phi = {}: MD f_A = ({:+.4} +- {:.4}, {:+.4} +- {:.4}); {}.",
+                t.label,
+                t.phi,
+                t.md_full[0].mean,
+                t.md_full[0].standard_error,
+                t.md_full[1].mean,
+                t.md_full[1].standard_error,
+                t.reading
+            );
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "## Runs\n");
+    let _ = writeln!(s, "| point | disks | intervals | collisions | wall s | stop | guard firings |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    for p in &outcome.points {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {:.0} | {} | {} |",
+            p.label, p.disks, p.intervals, p.collisions, p.wall_seconds, p.stop, p.guard_firings
+        );
+    }
+    s
+}
