@@ -333,7 +333,10 @@ macro_rules! draw_chart {
                         .label(series.label.as_str())
                         .legend(move |(x, y)| {
                             if markers {
-                                PathElement::new(vec![(x + 9, y), (x + 13, y)], color.stroke_width(8))
+                                PathElement::new(
+                                    vec![(x + 9, y), (x + 13, y)],
+                                    color.stroke_width(8),
+                                )
                             } else if dashed {
                                 PathElement::new(vec![(x, y), (x + 8, y)], style)
                             } else {

@@ -26,7 +26,8 @@ pub struct ValidationPlan {
     pub alpha: f64,
     /// Packing fractions of the reference-pair points.
     pub pair_phis: Vec<f64>,
-    /// Of those, where the structure factors are sampled.
+    /// Packing fractions of intruder-free runs that sample the structure factors (the intruders' excluded area
+    /// and the cold layers around them would otherwise add to S_nn and S_TT at every k).
     pub structure_phis: Vec<f64>,
     /// Packing fraction of the triple configurations (none if empty).
     pub triple_phis: Vec<f64>,
@@ -86,6 +87,8 @@ pub enum PointKind {
     TripleY,
     /// A, B and C on the x axis on the far side of A (SSW12 Fig. 3b).
     TripleX,
+    /// No intruders: the homogeneous driven fluid, for the structure factors.
+    Bulk,
 }
 
 /// One point of the plan.
@@ -129,8 +132,12 @@ impl ValidationPlan {
         if self.replicas == 0 {
             return Err(Error::out_of_range("replicas", 0.0, "replicas >= 1"));
         }
-        if !(self.quick_minutes > 0.0) {
-            return Err(Error::out_of_range("quick_minutes", self.quick_minutes, "quick_minutes > 0"));
+        if self.quick_minutes.is_nan() || self.quick_minutes <= 0.0 {
+            return Err(Error::out_of_range(
+                "quick_minutes",
+                self.quick_minutes,
+                "quick_minutes > 0",
+            ));
         }
         if self.full_intervals < 10 {
             return Err(Error::out_of_range(
@@ -139,7 +146,10 @@ impl ValidationPlan {
                 "full_intervals >= 10",
             ));
         }
-        if self.pair_phis.is_empty() && self.triple_phis.is_empty() {
+        if self.pair_phis.is_empty()
+            && self.triple_phis.is_empty()
+            && self.structure_phis.is_empty()
+        {
             return Err(Error::invalid("pair_phis", "the plan has no points"));
         }
         Ok(())
@@ -158,18 +168,23 @@ impl ValidationPlan {
             Intruder::new("B", c + self.distance / 2.0, c, self.radius),
         ];
         match kind {
-            PointKind::TripleY => intruders.push(Intruder::new("D", a, c + self.triple_distances[0], self.radius)),
+            PointKind::TripleY => intruders.push(Intruder::new(
+                "D",
+                a,
+                c + self.triple_distances[0],
+                self.radius,
+            )),
             PointKind::TripleX => {
                 let x = (a - self.triple_distances[1]).rem_euclid(self.box_side);
                 intruders.push(Intruder::new("C", x, c, self.radius));
             }
-            PointKind::Pair => {}
+            PointKind::Pair | PointKind::Bulk => {}
         }
         Configuration::new(self.box_side, intruders, 1.0)
     }
 
     /// The points, in run order. Quick-mode weights favour the two points whose sign the issue asks to resolve
-    /// (phi = 0.24 and 0.66 get 3 shares, other pairs 1, triples 1.5).
+    /// (phi = 0.24 and 0.66 get 3 shares, other pairs 1, intruder-free structure runs 1, triples 1.5).
     ///
     /// # Errors
     /// An invalid geometry.
@@ -177,18 +192,35 @@ impl ValidationPlan {
         let mut points = Vec::new();
         let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
         for &phi in &self.pair_phis {
-            let weight = if near(phi, 0.24) || near(phi, 0.66) { 3.0 } else { 1.0 };
+            let weight = if near(phi, 0.24) || near(phi, 0.66) {
+                3.0
+            } else {
+                1.0
+            };
             points.push(PlanPoint {
                 label: format!("pair-{phi}"),
                 kind: PointKind::Pair,
                 phi,
-                structure: self.structure_phis.iter().any(|&s| near(s, phi)),
+                structure: false,
                 weight,
                 configuration: self.pair()?,
             });
         }
+        for &phi in &self.structure_phis {
+            points.push(PlanPoint {
+                label: format!("bulk-{phi}"),
+                kind: PointKind::Bulk,
+                phi,
+                structure: true,
+                weight: 1.0,
+                configuration: Configuration::new(self.box_side, Vec::new(), 1.0)?,
+            });
+        }
         for &phi in &self.triple_phis {
-            for (kind, name) in [(PointKind::TripleY, "triple-y"), (PointKind::TripleX, "triple-x")] {
+            for (kind, name) in [
+                (PointKind::TripleY, "triple-y"),
+                (PointKind::TripleX, "triple-x"),
+            ] {
                 points.push(PlanPoint {
                     label: format!("{name}-{phi}"),
                     kind,
@@ -215,17 +247,30 @@ mod tests {
         let labels: Vec<&str> = points.iter().map(|p| p.label.as_str()).collect();
         assert_eq!(
             labels,
-            ["pair-0.24", "pair-0.4", "pair-0.54", "pair-0.6", "pair-0.66", "triple-y-0.24", "triple-x-0.24"]
+            [
+                "pair-0.24",
+                "pair-0.4",
+                "pair-0.54",
+                "pair-0.6",
+                "pair-0.66",
+                "bulk-0.24",
+                "bulk-0.66",
+                "triple-y-0.24",
+                "triple-x-0.24"
+            ]
         );
-        let tx = &points[6].configuration;
+        assert!(points[5].configuration.intruders().is_empty() && points[5].structure);
+        let tx = &points[8].configuration;
         assert_eq!(tx.intruders()[2].center, [15.0, 100.0]);
-        let ty = &points[5].configuration;
+        let ty = &points[7].configuration;
         assert_eq!(ty.intruders()[2].center, [85.0, 130.0]);
     }
 
     #[test]
     fn unknown_plan_key_is_named() {
-        let e = toml::from_str::<ValidationPlan>("alpah = 0.8").unwrap_err().to_string();
+        let e = toml::from_str::<ValidationPlan>("alpah = 0.8")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("alpah"), "{e}");
     }
 }

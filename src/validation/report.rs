@@ -33,7 +33,11 @@ pub fn variants() -> Vec<(&'static str, ModelOptions)> {
         kick_temperature_noise: true,
         ..full
     };
-    vec![("full (default)", full), ("small-k", small_k), ("full + kick-T noise", kick)]
+    vec![
+        ("full (default)", full),
+        ("small-k", small_k),
+        ("full + kick-T noise", kick),
+    ]
 }
 
 /// One theory value beside the MD.
@@ -87,7 +91,14 @@ pub struct StructureComparison {
     pub theory: Vec<[f64; 5]>,
     /// Largest `|MD - theory| / |theory|` over `k r < 1`, per quantity (for S_nT relative to the largest |S_nT|).
     pub max_relative_deviation: [f64; 5],
+    /// The same over `k r < 0.3`, where hydrodynamics can hold (`k sigma < 0.6`).
+    pub max_relative_deviation_hydrodynamic: [f64; 5],
 }
+
+/// Width of the logarithmic bins in `ln k` over which MD shells are averaged.
+pub const STRUCTURE_BIN_WIDTH: f64 = 0.1;
+/// Upper end of the hydrodynamic range used for the second deviation measure (1/r).
+pub const HYDRODYNAMIC_K: f64 = 0.3;
 
 /// Names of the five normalised structure factors.
 pub const STRUCTURE_NAMES: [&str; 5] = ["S_nn/n", "S_nT/T", "S_TT n/T^2", "S_par/T", "S_perp/T"];
@@ -153,31 +164,64 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
     let fluid = DrivenFluid::new(&state, &ModelOptions::default())?;
     let t = point.temperature_ratio.mean;
     let n = state.number_density();
-    let mut md = Vec::new();
-    let mut theory = Vec::new();
-    let mut ks = Vec::new();
+    // Average the shells in logarithmic bins of width 0.1 in ln k (single shells hold few wavevectors and are
+    // noisy); the theory is evaluated at each bin's mean k.
+    let mut bins: Vec<(f64, [f64; 5], usize)> = Vec::new();
+    let mut current_bin = i64::MIN;
     for (i, &k) in s.k.iter().enumerate() {
-        ks.push(k);
-        md.push([
+        let b = (k.ln() / STRUCTURE_BIN_WIDTH).floor() as i64;
+        let values = [
             s.density_density[i] / n,
             s.density_temperature[i] / t,
             s.temperature_temperature[i] * n / (t * t),
             s.longitudinal[i] / t,
             s.transverse[i] / t,
-        ]);
+        ];
+        if b != current_bin || bins.is_empty() {
+            bins.push((0.0, [0.0; 5], 0));
+            current_bin = b;
+        }
+        let last = bins.last_mut().expect("pushed");
+        last.0 += k;
+        for q in 0..5 {
+            last.1[q] += values[q];
+        }
+        last.2 += 1;
+    }
+    let mut md = Vec::new();
+    let mut theory = Vec::new();
+    let mut ks = Vec::new();
+    for (ksum, vsum, count) in bins {
+        let c = count as f64;
+        let k = ksum / c;
+        ks.push(k);
+        md.push(vsum.map(|v| v / c));
         theory.push(theory_structure(&fluid, k, t));
     }
-    let mut max_rel = [0.0f64; 5];
-    let snt_scale = theory.iter().map(|v| v[1].abs()).fold(0.0, f64::max).max(1e-300);
-    for ((k, m), th) in ks.iter().zip(&md).zip(&theory) {
-        if *k >= 1.0 {
-            continue;
+    let deviation = |k_max: f64| {
+        let mut max_rel = [0.0f64; 5];
+        let snt_scale = theory
+            .iter()
+            .map(|v| v[1].abs())
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        for ((k, m), th) in ks.iter().zip(&md).zip(&theory) {
+            if *k >= k_max {
+                continue;
+            }
+            for q in 0..5 {
+                let denominator = if q == 1 {
+                    snt_scale
+                } else {
+                    th[q].abs().max(1e-300)
+                };
+                max_rel[q] = max_rel[q].max((m[q] - th[q]).abs() / denominator);
+            }
         }
-        for q in 0..5 {
-            let denominator = if q == 1 { snt_scale } else { th[q].abs().max(1e-300) };
-            max_rel[q] = max_rel[q].max((m[q] - th[q]).abs() / denominator);
-        }
-    }
+        max_rel
+    };
+    let max_rel = deviation(1.0);
+    let hydrodynamic = deviation(HYDRODYNAMIC_K);
     Ok(Some(StructureComparison {
         phi: point.phi,
         temperature_ratio: t,
@@ -185,28 +229,50 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
         md,
         theory,
         max_relative_deviation: max_rel,
+        max_relative_deviation_hydrodynamic: hydrodynamic,
     }))
 }
 
 fn verdict(md: &SeriesStatistics, theory: &[TheoryValue]) -> String {
-    let significance = if md.standard_error > 0.0 { md.mean.abs() / md.standard_error } else { 0.0 };
+    let significance = if md.standard_error > 0.0 {
+        md.mean.abs() / md.standard_error
+    } else {
+        0.0
+    };
     let default = &theory[0];
     let mut text = if default.z.abs() <= AGREEMENT_SIGMAS {
-        format!("agrees with the default theory within {AGREEMENT_SIGMAS} sigma (z = {:+.2})", default.z)
+        format!(
+            "agrees with the default theory within {AGREEMENT_SIGMAS} sigma (z = {:+.2})",
+            default.z
+        )
     } else {
-        let agreeing: Vec<&str> =
-            theory.iter().skip(1).filter(|t| t.z.abs() <= AGREEMENT_SIGMAS).map(|t| t.variant.as_str()).collect();
+        let agreeing: Vec<&str> = theory
+            .iter()
+            .skip(1)
+            .filter(|t| t.z.abs() <= AGREEMENT_SIGMAS)
+            .map(|t| t.variant.as_str())
+            .collect();
         let others = if agreeing.is_empty() {
             "no variant agrees".to_string()
         } else {
-            format!("{} agrees within {AGREEMENT_SIGMAS} sigma", agreeing.join(", "))
+            format!(
+                "{} agrees within {AGREEMENT_SIGMAS} sigma",
+                agreeing.join(", ")
+            )
         };
-        format!("differs from the default theory by {:+.2} sigma; {others}", default.z)
+        format!(
+            "differs from the default theory by {:+.2} sigma; {others}",
+            default.z
+        )
     };
     let _ = write!(
         text,
         "; MD sign {} at {:.1} sigma",
-        if significance >= 3.0 { "resolved" } else { "not resolved" },
+        if significance >= 3.0 {
+            "resolved"
+        } else {
+            "not resolved"
+        },
         significance
     );
     text
@@ -226,7 +292,11 @@ pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Optio
     for (name, options) in variants() {
         let at_t0 = pair_force_at(&configuration, point.phi, point.alpha, &options)?;
         let at_ts = at_t0 * t;
-        let z = if md.standard_error > 0.0 { (md.mean - at_ts) / md.standard_error } else { f64::NAN };
+        let z = if md.standard_error > 0.0 {
+            (md.mean - at_ts) / md.standard_error
+        } else {
+            f64::NAN
+        };
         theory.push(TheoryValue {
             variant: name.to_string(),
             at_t0,
@@ -248,10 +318,16 @@ pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Optio
     }))
 }
 
-fn compare_triple(plan: &ValidationPlan, triple: &PointOutcome, pair: Option<&PointOutcome>) -> Result<TripleComparison> {
+fn compare_triple(
+    plan: &ValidationPlan,
+    triple: &PointOutcome,
+    pair: Option<&PointOutcome>,
+) -> Result<TripleComparison> {
     let configuration = match triple.kind {
-        PointKind::TripleY | PointKind::TripleX => plan.points()?.into_iter().find(|p| p.label == triple.label),
-        PointKind::Pair => None,
+        PointKind::TripleY | PointKind::TripleX => {
+            plan.points()?.into_iter().find(|p| p.label == triple.label)
+        }
+        PointKind::Pair | PointKind::Bulk => None,
     }
     .ok_or_else(|| Error::invalid("plan", format!("no triple named {}", triple.label)))?
     .configuration;
@@ -263,7 +339,9 @@ fn compare_triple(plan: &ValidationPlan, triple: &PointOutcome, pair: Option<&Po
     // MD pair sum from the pair run: on A, the AB pair gives (-F_AB, 0); the AD pair (D above A) by symmetry
     // (0, -F_AB); the AC pair (C at distance 70 on the far side) is not simulated: for the x triple we compare
     // F_A,BC with F_AB itself, as SSW12 do.
-    let (f, se) = pair.and_then(|p| p.pair_force).map_or((f64::NAN, f64::NAN), |s| (s.mean, s.standard_error));
+    let (f, se) = pair
+        .and_then(|p| p.pair_force)
+        .map_or((f64::NAN, f64::NAN), |s| (s.mean, s.standard_error));
     let (md_pair_sum, reading) = match triple.kind {
         PointKind::TripleY => {
             let full = [triple.forces[0].force_x, triple.forces[0].force_y];
@@ -324,7 +402,10 @@ fn compare_triple(plan: &ValidationPlan, triple: &PointOutcome, pair: Option<&Po
 ///
 /// # Errors
 /// An invalid state point or geometry in the plan.
-pub fn build_report(plan: &ValidationPlan, outcome: &ValidationOutcome) -> Result<ValidationReport> {
+pub fn build_report(
+    plan: &ValidationPlan,
+    outcome: &ValidationOutcome,
+) -> Result<ValidationReport> {
     let mut pairs = Vec::new();
     let mut structure = Vec::new();
     let mut triples = Vec::new();
@@ -336,7 +417,11 @@ pub fn build_report(plan: &ValidationPlan, outcome: &ValidationOutcome) -> Resul
             structure.push(s);
         }
     }
-    for p in outcome.points.iter().filter(|p| p.kind != PointKind::Pair) {
+    for p in outcome
+        .points
+        .iter()
+        .filter(|p| matches!(p.kind, PointKind::TripleX | PointKind::TripleY))
+    {
         let pair = outcome
             .points
             .iter()
@@ -371,7 +456,10 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
     let configuration = plan.pair()?;
     let phis: Vec<f64> = (0..=58).map(|i| 0.10 + 0.01 * i as f64).collect();
     let mut panel = Panel::new(
-        format!("pair force, L = {}, R = {}, D_AB = {}, alpha = {}", plan.box_side, plan.radius, plan.distance, plan.alpha),
+        format!(
+            "pair force, L = {}, R = {}, D_AB = {}, alpha = {}",
+            plan.box_side, plan.radius, plan.distance, plan.alpha
+        ),
         "packing fraction phi",
         "F_AB (T_s/r)   (> 0 repulsion)",
     )
@@ -379,20 +467,30 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
     for (i, (name, options)) in variants().into_iter().enumerate() {
         let curve: Vec<(f64, f64)> = phis
             .iter()
-            .filter_map(|&phi| pair_force_at(&configuration, phi, plan.alpha, &options).ok().map(|f| (phi, f)))
+            .filter_map(|&phi| {
+                pair_force_at(&configuration, phi, plan.alpha, &options)
+                    .ok()
+                    .map(|f| (phi, f))
+            })
             .collect();
         let series = Series::new(format!("theory: {name}"), curve, i);
         panel = panel.with_series(if i == 0 { series } else { series.dashed() });
     }
     panel = panel.with_series(Series::new("", vec![(0.10, 0.0), (0.68, 0.0)], 7));
     // MD in units of T_s/r (the theory curves are at T = 1), with 2-sigma bars.
-    let points: Vec<(f64, f64)> =
-        report.pairs.iter().map(|p| (p.phi, p.md.mean / p.temperature_ratio)).collect();
+    let points: Vec<(f64, f64)> = report
+        .pairs
+        .iter()
+        .map(|p| (p.phi, p.md.mean / p.temperature_ratio))
+        .collect();
     let bars: Vec<Vec<(f64, f64)>> = report
         .pairs
         .iter()
         .map(|p| {
-            let (m, e) = (p.md.mean / p.temperature_ratio, 2.0 * p.md.standard_error / p.temperature_ratio);
+            let (m, e) = (
+                p.md.mean / p.temperature_ratio,
+                2.0 * p.md.standard_error / p.temperature_ratio,
+            );
             vec![(p.phi, m - e), (p.phi, m + e)]
         })
         .collect();
@@ -414,9 +512,21 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
         .with_legend(LegendPosition::UpperRight);
         for (q, name) in STRUCTURE_NAMES.iter().enumerate() {
             let sign = if q == 1 { -1.0 } else { 1.0 };
-            let label = if q == 1 { "-S_nT/T".to_string() } else { (*name).to_string() };
-            let dense: Vec<(f64, f64)> = s.k.iter().zip(&s.theory).map(|(&k, t)| (k, sign * t[q])).collect();
-            let md: Vec<(f64, f64)> = s.k.iter().zip(&s.md).map(|(&k, m)| (k, sign * m[q])).collect();
+            let label = if q == 1 {
+                "-S_nT/T".to_string()
+            } else {
+                (*name).to_string()
+            };
+            let dense: Vec<(f64, f64)> =
+                s.k.iter()
+                    .zip(&s.theory)
+                    .map(|(&k, t)| (k, sign * t[q]))
+                    .collect();
+            let md: Vec<(f64, f64)> =
+                s.k.iter()
+                    .zip(&s.md)
+                    .map(|(&k, m)| (k, sign * m[q]))
+                    .collect();
             panel = panel
                 .with_series(Series::new(format!("{label} theory"), dense, q))
                 .with_series(Series::new("", md, q).markers());
@@ -430,7 +540,12 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
     render(path, &panels, (width, 640))
 }
 
-fn write_csv(path: &Path, header: &[String], columns: &[&str], rows: Vec<Vec<String>>) -> Result<()> {
+fn write_csv(
+    path: &Path,
+    header: &[String],
+    columns: &[&str],
+    rows: Vec<Vec<String>>,
+) -> Result<()> {
     let mut text = String::new();
     for h in header {
         let _ = writeln!(text, "# {h}");
@@ -476,12 +591,24 @@ pub fn write_report(
     // Forces.
     let path = dir.join("forces.csv");
     let mut columns = vec![
-        "phi", "intervals", "t_s_over_t_0", "frequency_over_enskog", "md_f_ab", "md_stderr", "md_sigma_x_a",
+        "phi",
+        "intervals",
+        "t_s_over_t_0",
+        "frequency_over_enskog",
+        "md_f_ab",
+        "md_stderr",
+        "md_sigma_x_a",
     ];
     let names = ["full", "small_k", "kick_t"];
     let theory_columns: Vec<String> = names
         .iter()
-        .flat_map(|n| [format!("theory_{n}_t0"), format!("theory_{n}_ts"), format!("z_{n}")])
+        .flat_map(|n| {
+            [
+                format!("theory_{n}_t0"),
+                format!("theory_{n}_ts"),
+                format!("z_{n}"),
+            ]
+        })
         .collect();
     columns.extend(theory_columns.iter().map(String::as_str));
     let rows = report
@@ -508,23 +635,33 @@ pub fn write_report(
     for s in &report.structure {
         let path = dir.join(format!("structure-phi{}.csv", s.phi));
         let columns = [
-            "k", "md_s_nn_over_n", "md_s_nt_over_t", "md_s_tt_n_over_t2", "md_s_par_over_t", "md_s_perp_over_t",
-            "theory_s_nn_over_n", "theory_s_nt_over_t", "theory_s_tt_n_over_t2", "theory_s_par_over_t",
+            "k",
+            "md_s_nn_over_n",
+            "md_s_nt_over_t",
+            "md_s_tt_n_over_t2",
+            "md_s_par_over_t",
+            "md_s_perp_over_t",
+            "theory_s_nn_over_n",
+            "theory_s_nt_over_t",
+            "theory_s_tt_n_over_t2",
+            "theory_s_par_over_t",
             "theory_s_perp_over_t",
         ];
-        let rows = s
-            .k
-            .iter()
-            .zip(s.md.iter().zip(&s.theory))
-            .map(|(k, (m, t))| {
-                let mut r = vec![k.to_string()];
-                r.extend(m.iter().map(|v| v.to_string()));
-                r.extend(t.iter().map(|v| v.to_string()));
-                r
-            })
-            .collect();
+        let rows =
+            s.k.iter()
+                .zip(s.md.iter().zip(&s.theory))
+                .map(|(k, (m, t))| {
+                    let mut r = vec![k.to_string()];
+                    r.extend(m.iter().map(|v| v.to_string()));
+                    r.extend(t.iter().map(|v| v.to_string()));
+                    r
+                })
+                .collect();
         let mut h = header.clone();
-        h.push(format!("T_s/T_0 = {} (normalisation uses T_s); theory is the default model", s.temperature_ratio));
+        h.push(format!(
+            "T_s/T_0 = {} (normalisation uses T_s); theory is the default model",
+            s.temperature_ratio
+        ));
         write_csv(&path, &h, &columns, rows)?;
         files.push(path);
     }
@@ -545,10 +682,15 @@ pub fn write_report(
         "outcome": outcome,
         "report": report,
     });
-    std::fs::write(&json, serde_json::to_string_pretty(&body).unwrap_or_default()).map_err(|e| Error::io(&json, e))?;
+    std::fs::write(
+        &json,
+        serde_json::to_string_pretty(&body).unwrap_or_default(),
+    )
+    .map_err(|e| Error::io(&json, e))?;
     files.push(json);
     let md = dir.join("report.md");
-    std::fs::write(&md, markdown(plan, outcome, report, provenance)).map_err(|e| Error::io(&md, e))?;
+    std::fs::write(&md, markdown(plan, outcome, report, provenance))
+        .map_err(|e| Error::io(&md, e))?;
     files.push(md);
     Ok(files)
 }
@@ -561,7 +703,11 @@ pub fn markdown(
     provenance: &Provenance,
 ) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Validation: theory against MD ({:?} mode)\n", outcome.mode);
+    let _ = writeln!(
+        s,
+        "# Validation: theory against MD ({:?} mode)\n",
+        outcome.mode
+    );
     let _ = writeln!(
         s,
         "Command `{}`, commit `{}`, {}. Wall time {:.0} s. Reference pair L = {}, R = {}, D_AB = {}, alpha = {}, \
@@ -606,7 +752,10 @@ pub fn markdown(
             p.stop
         );
     }
-    let _ = writeln!(s, "\nTheory columns: value at T_s (z = (MD - theory)/stderr).\n");
+    let _ = writeln!(
+        s,
+        "\nTheory columns: value at T_s (z = (MD - theory)/stderr).\n"
+    );
     let _ = writeln!(s, "![force against phi](force-vs-phi.png)\n");
     let _ = writeln!(s, "## Headline numbers against SSW12\n");
     match report.md_phi_c {
@@ -637,33 +786,60 @@ pub fn markdown(
         );
     }
     for p in &report.pairs {
-        let _ = writeln!(s, "* phi = {}: T_s/T_0 = {:.4}, collision frequency / Enskog(T_s) = {:.4}.", p.phi, p.temperature_ratio, p.frequency_ratio);
+        let _ = writeln!(
+            s,
+            "* phi = {}: T_s/T_0 = {:.4}, collision frequency / Enskog(T_s) = {:.4}.",
+            p.phi, p.temperature_ratio, p.frequency_ratio
+        );
     }
     if !report.structure.is_empty() {
         let _ = writeln!(s, "\n## Structure factors\n");
         let _ = writeln!(
             s,
             "Largest relative deviation of MD from the default theory for k r < 1 (S_nT: relative to its largest \
-             theory value), on the MD wavevector shells k = 2 pi |m| / L, normalised with the measured T_s. MD \
+             theory value), on the MD wavevector shells k = 2 pi |m| / L averaged in logarithmic bins (width 0.1 in ln k), normalised with the measured T_s. Above k r ~ 0.3 the hydrodynamic theory's S_nn tends to n/f' while the hard-disk S(k) already rises towards its first peak, so the k r < 0.3 row is the fair test. MD \
              values carry sampling noise (no error bars are estimated for them); the smallest shells are the \
-             noisiest. The pair runs sample them, so the two intruders are present.\n"
+             noisiest. They come from intruder-free runs (the homogeneous driven fluid).\n"
         );
-        let _ = writeln!(s, "| phi | shells | {} |", STRUCTURE_NAMES.join(" | "));
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+        let _ = writeln!(
+            s,
+            "| phi | k range | bins | {} |",
+            STRUCTURE_NAMES.join(" | ")
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
         for c in &report.structure {
-            let n = c.k.iter().filter(|&&k| k < 1.0).count();
-            let cells: Vec<String> = c.max_relative_deviation.iter().map(|v| format!("{v:.3}")).collect();
-            let _ = writeln!(s, "| {} | {} | {} |", c.phi, n, cells.join(" | "));
+            for (range, k_max, dev) in [
+                ("k r < 1", 1.0, &c.max_relative_deviation),
+                (
+                    "k r < 0.3",
+                    HYDRODYNAMIC_K,
+                    &c.max_relative_deviation_hydrodynamic,
+                ),
+            ] {
+                let n = c.k.iter().filter(|&&k| k < k_max).count();
+                let cells: Vec<String> = dev.iter().map(|v| format!("{v:.3}")).collect();
+                let _ = writeln!(s, "| {} | {range} | {n} | {} |", c.phi, cells.join(" | "));
+            }
         }
         let _ = writeln!(s, "\nAt the smallest shells:\n");
-        let _ = writeln!(s, "| phi | k r | MD S_nn/n | theory | MD S_par/T | theory | MD S_perp/T | theory |");
+        let _ = writeln!(
+            s,
+            "| phi | k r | MD S_nn/n | theory | MD S_par/T | theory | MD S_perp/T | theory |"
+        );
         let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
         for c in &report.structure {
             for i in 0..c.k.len().min(3) {
                 let _ = writeln!(
                     s,
                     "| {} | {:.4} | {:.4} | {:.4} | {:.3} | {:.3} | {:.3} | {:.3} |",
-                    c.phi, c.k[i], c.md[i][0], c.theory[i][0], c.md[i][3], c.theory[i][3], c.md[i][4], c.theory[i][4]
+                    c.phi,
+                    c.k[i],
+                    c.md[i][0],
+                    c.theory[i][0],
+                    c.md[i][3],
+                    c.theory[i][3],
+                    c.md[i][4],
+                    c.theory[i][4]
                 );
             }
         }
@@ -687,7 +863,10 @@ pub fn markdown(
         let _ = writeln!(s);
     }
     let _ = writeln!(s, "## Runs\n");
-    let _ = writeln!(s, "| point | disks | intervals | collisions | wall s | stop | guard firings |");
+    let _ = writeln!(
+        s,
+        "| point | disks | intervals | collisions | wall s | stop | guard firings |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for p in &outcome.points {
         let _ = writeln!(

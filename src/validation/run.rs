@@ -2,7 +2,9 @@
 
 use super::plan::{Mode, PlanPoint, PointKind, ValidationPlan};
 use crate::error::Result;
-use crate::md::{ForceStatistics, MdSettings, Results, SeriesStatistics, Simulation, StructureFactors};
+use crate::md::{
+    ForceStatistics, MdSettings, Results, SeriesStatistics, Simulation, StructureFactors,
+};
 use crate::state_point::StatePoint;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -73,9 +75,11 @@ pub struct PointOutcome {
 }
 
 impl PointOutcome {
-    /// The quantity whose sign the adaptive rule resolves: the pair force for pairs, `f_x` on A otherwise.
-    pub fn target(&self) -> SeriesStatistics {
-        self.pair_force.unwrap_or_else(|| self.forces[0].force_x)
+    /// The quantity whose sign the adaptive rule resolves: the pair force for pairs, `f_x` on A for triples,
+    /// none for intruder-free runs.
+    pub fn target(&self) -> Option<SeriesStatistics> {
+        self.pair_force
+            .or_else(|| self.forces.first().map(|f| f.force_x))
     }
 }
 
@@ -102,19 +106,27 @@ fn pair_series(sim: &Simulation, point: &PlanPoint) -> Vec<f64> {
     let e = [dx / d, dy / d];
     sim.records()
         .iter()
-        .map(|r| 0.5 * ((r.force[1][0] - r.force[0][0]) * e[0] + (r.force[1][1] - r.force[0][1]) * e[1]))
+        .map(|r| {
+            0.5 * ((r.force[1][0] - r.force[0][0]) * e[0] + (r.force[1][1] - r.force[0][1]) * e[1])
+        })
         .collect()
 }
 
-fn target_statistics(sims: &[Simulation], point: &PlanPoint) -> SeriesStatistics {
+fn target_statistics(sims: &[Simulation], point: &PlanPoint) -> Option<SeriesStatistics> {
     let parts: Vec<SeriesStatistics> = sims
         .iter()
         .map(|s| match point.kind {
-            PointKind::Pair => SeriesStatistics::of(&pair_series(s, point)),
-            _ => SeriesStatistics::of(&s.records().iter().map(|r| r.force[0][0]).collect::<Vec<_>>()),
+            PointKind::Pair => Some(SeriesStatistics::of(&pair_series(s, point))),
+            PointKind::TripleX | PointKind::TripleY => Some(SeriesStatistics::of(
+                &s.records()
+                    .iter()
+                    .map(|r| r.force[0][0])
+                    .collect::<Vec<_>>(),
+            )),
+            PointKind::Bulk => None,
         })
-        .collect();
-    SeriesStatistics::combine(&parts)
+        .collect::<Option<_>>()?;
+    Some(SeriesStatistics::combine(&parts))
 }
 
 /// Run one point: `replicas` simulations in parallel, in chunks of intervals, until the stop rule fires.
@@ -140,7 +152,9 @@ pub fn run_point(
         max_mode: plan.max_mode,
         ..MdSettings::default()
     };
-    let seeds: Vec<u64> = (0..plan.replicas as u64).map(|i| plan.seed + 1000 * index as u64 + i).collect();
+    let seeds: Vec<u64> = (0..plan.replicas as u64)
+        .map(|i| plan.seed + 1000 * index as u64 + i)
+        .collect();
     let mut sims: Vec<Simulation> = seeds
         .iter()
         .map(|&s| Simulation::new(&state, &point.configuration, &settings, s))
@@ -169,8 +183,9 @@ pub fn run_point(
         match mode {
             Mode::Quick => {
                 progress((elapsed.as_secs_f64() / budget.as_secs_f64()).min(1.0));
-                let t = target_statistics(&sims, point);
-                if done >= 20 && t.standard_error > 0.0 {
+                if let Some(t) =
+                    target_statistics(&sims, point).filter(|t| done >= 20 && t.standard_error > 0.0)
+                {
                     if t.mean.abs() >= 3.0 * t.standard_error {
                         break StopCause::SignResolved;
                     }
@@ -187,7 +202,11 @@ pub fn run_point(
     };
     let results: Vec<Results> = sims.iter().map(Simulation::results).collect();
     let combined = Results::combine(&results)?;
-    let pair_force = (point.kind == PointKind::Pair).then(|| target_statistics(&sims, point));
+    let pair_force = if point.kind == PointKind::Pair {
+        target_statistics(&sims, point)
+    } else {
+        None
+    };
     Ok(PointOutcome {
         label: point.label.clone(),
         kind: point.kind,
@@ -264,7 +283,9 @@ pub fn run_plan(
         let budget = total.mul_f64(p.weight / total_weight);
         let base = done_weight;
         let label = p.label.clone();
-        let outcome = run_point(plan, p, i, mode, budget, &|f| progress(base + share * f, &label))?;
+        let outcome = run_point(plan, p, i, mode, budget, &|f| {
+            progress(base + share * f, &label)
+        })?;
         done_weight += share;
         progress(done_weight, &p.label);
         on_point(&outcome)?;
