@@ -35,6 +35,58 @@ pub struct Args {
     /// Overwrite an existing output folder.
     #[arg(long)]
     pub force: bool,
+    /// Rebuild the report of an earlier (possibly interrupted) run from DIR/points/*.json and DIR/plan.toml,
+    /// without simulating.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["full", "quick", "out"])]
+    pub rebuild: Option<PathBuf>,
+}
+
+/// Rebuild the report of `dir` from its saved points.
+fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
+    let plan = ValidationPlan::load(&dir.join("plan.toml"))?;
+    let mode_text = std::fs::read_to_string(dir.join("mode")).unwrap_or_else(|_| "quick".into());
+    let mode = if mode_text.trim() == "full" {
+        Mode::Full
+    } else {
+        Mode::Quick
+    };
+    let mut points = Vec::new();
+    for p in plan.points()? {
+        let path = dir.join("points").join(format!("{}.json", p.label));
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            let outcome: crate::validation::PointOutcome =
+                serde_json::from_str(&text).map_err(|e| Error::Checkpoint {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
+            points.push(outcome);
+        }
+    }
+    if points.is_empty() {
+        anyhow::bail!("{}: no measured points to rebuild from", dir.display());
+    }
+    let wall_seconds = points.iter().map(|p| p.wall_seconds).sum();
+    let outcome = crate::validation::ValidationOutcome {
+        mode,
+        points,
+        wall_seconds,
+    };
+    let report = build_report(&plan, &outcome)?;
+    let provenance = Provenance {
+        command: std::fs::read_to_string(dir.join("command"))
+            .unwrap_or_default()
+            .trim()
+            .to_string(),
+        commit: commit(),
+        date: utc_now(),
+    };
+    let files = write_report(dir, &plan, &outcome, &report, &provenance)?;
+    println!(
+        "{}",
+        crate::validation::report::markdown(&plan, &outcome, &report, &provenance)
+    );
+    eprintln!("rebuilt {} files in {}", files.len(), dir.display());
+    Ok(())
 }
 
 fn commit() -> String {
@@ -74,6 +126,9 @@ fn utc_now() -> String {
 
 /// Run `grancasimir validate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(dir) = &args.rebuild {
+        return rebuild(dir);
+    }
     let mode = if args.full { Mode::Full } else { Mode::Quick };
     let mut plan = match &args.plan {
         Some(p) => ValidationPlan::load(p)?,
@@ -99,6 +154,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Err(Error::OutputExists { path: dir }.into());
     }
     std::fs::create_dir_all(dir.join("points")).map_err(|e| Error::io(&dir, e))?;
+    // What a rebuild needs if the run is interrupted: the plan, the mode and the command.
+    let saved = [
+        (
+            "plan.toml",
+            toml::to_string_pretty(&plan).unwrap_or_default(),
+        ),
+        (
+            "mode",
+            format!("{}\n", if mode == Mode::Full { "full" } else { "quick" }),
+        ),
+        (
+            "command",
+            std::env::args().collect::<Vec<_>>().join(" ") + "\n",
+        ),
+    ];
+    for (name, text) in saved {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+    }
     let points = plan.points()?;
     match mode {
         Mode::Quick => eprintln!(

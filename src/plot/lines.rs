@@ -368,7 +368,11 @@ macro_rules! draw_chart {
 /// Tick labels: plain decimals between 0.01 and 1e4, otherwise `1e-5` style.
 fn tick_label(v: &f64) -> String {
     let a = v.abs();
-    if a == 0.0 || (1e-2..1e4).contains(&a) {
+    // Rounding residue of a tick at zero (e.g. 5.6e-16) is printed as 0.
+    if a < 1e-12 {
+        return "0".to_string();
+    }
+    if (1e-2..1e4).contains(&a) {
         let s = format!("{v:.6}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()

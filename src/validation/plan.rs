@@ -78,7 +78,7 @@ impl Default for ValidationPlan {
 }
 
 /// What kind of configuration a point runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PointKind {
     /// The reference pair A-B.

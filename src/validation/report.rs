@@ -455,28 +455,20 @@ pub fn build_report(
 fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -> Result<()> {
     let configuration = plan.pair()?;
     let phis: Vec<f64> = (0..=58).map(|i| 0.10 + 0.01 * i as f64).collect();
-    let mut panel = Panel::new(
-        format!(
-            "pair force, L = {}, R = {}, D_AB = {}, alpha = {}",
-            plan.box_side, plan.radius, plan.distance, plan.alpha
-        ),
-        "packing fraction phi",
-        "F_AB (T_s/r)   (> 0 repulsion)",
-    )
-    .with_legend(LegendPosition::LowerLeft);
-    for (i, (name, options)) in variants().into_iter().enumerate() {
-        let curve: Vec<(f64, f64)> = phis
-            .iter()
-            .filter_map(|&phi| {
-                pair_force_at(&configuration, phi, plan.alpha, &options)
-                    .ok()
-                    .map(|f| (phi, f))
-            })
-            .collect();
-        let series = Series::new(format!("theory: {name}"), curve, i);
-        panel = panel.with_series(if i == 0 { series } else { series.dashed() });
-    }
-    panel = panel.with_series(Series::new("", vec![(0.10, 0.0), (0.68, 0.0)], 7));
+    let curves: Vec<(String, Vec<(f64, f64)>)> = variants()
+        .into_iter()
+        .map(|(name, options)| {
+            let curve = phis
+                .iter()
+                .filter_map(|&phi| {
+                    pair_force_at(&configuration, phi, plan.alpha, &options)
+                        .ok()
+                        .map(|f| (phi, f))
+                })
+                .collect();
+            (format!("theory: {name}"), curve)
+        })
+        .collect();
     // MD in units of T_s/r (the theory curves are at T = 1), with 2-sigma bars.
     let points: Vec<(f64, f64)> = report
         .pairs
@@ -494,10 +486,43 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
             vec![(p.phi, m - e), (p.phi, m + e)]
         })
         .collect();
-    panel = panel
-        .with_series(Series::from_segments("MD +- 2 sigma", bars, 6))
-        .with_series(Series::new("MD mean", points, 6).markers());
-    render(path, &[panel], (1000, 680))
+    let theory_limit = curves
+        .iter()
+        .flat_map(|(_, c)| c.iter().map(|p| p.1.abs()))
+        .fold(0.0, f64::max)
+        .max(1e-6);
+    let panel = |title: String, zoom: bool| {
+        let mut panel = Panel::new(
+            title,
+            "packing fraction phi",
+            "F_AB (T_s/r)   (> 0 repulsion)",
+        )
+        .with_legend(LegendPosition::LowerLeft);
+        for (i, (name, curve)) in curves.iter().enumerate() {
+            let series = Series::new(name.clone(), curve.clone(), i);
+            panel = panel.with_series(if i == 0 { series } else { series.dashed() });
+        }
+        panel = panel
+            .with_series(Series::new("", vec![(0.10, 0.0), (0.68, 0.0)], 6).dashed())
+            .with_series(Series::from_segments("MD +- 2 sigma", bars.clone(), 3))
+            .with_series(Series::new("MD mean", points.clone(), 3).markers());
+        if zoom {
+            panel = panel.with_y_range(-1.6 * theory_limit, 1.6 * theory_limit);
+        }
+        panel
+    };
+    let geometry = format!(
+        "L = {}, R = {}, D_AB = {}, alpha = {}",
+        plan.box_side, plan.radius, plan.distance, plan.alpha
+    );
+    render(
+        path,
+        &[
+            panel(format!("pair force: {geometry}"), false),
+            panel("zoom on the theory range".into(), true),
+        ],
+        (1600, 680),
+    )
 }
 
 fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {

@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::time::{Duration, Instant};
 
 /// Why a point's simulation stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StopCause {
     /// The sign of the target force was resolved at 3 standard errors.
@@ -36,7 +36,7 @@ impl std::fmt::Display for StopCause {
 }
 
 /// The MD measurements of one point (replicas combined).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct PointOutcome {
     /// Plan label.
     pub label: String,
@@ -84,7 +84,7 @@ impl PointOutcome {
 }
 
 /// All outcomes of a plan.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct ValidationOutcome {
     /// Mode run.
     pub mode: Mode,
