@@ -46,6 +46,8 @@ pub struct Series {
     pub color: usize,
     /// Dashed instead of solid.
     pub dashed: bool,
+    /// Draw each point as a filled circle instead of joining the points (for measured values).
+    pub markers: bool,
 }
 
 impl Series {
@@ -56,12 +58,19 @@ impl Series {
             segments: vec![points],
             color,
             dashed: false,
+            markers: false,
         }
     }
 
     /// Dashed line style.
     pub fn dashed(mut self) -> Self {
         self.dashed = true;
+        self
+    }
+
+    /// Draw the points as markers (filled circles), not as a line.
+    pub fn markers(mut self) -> Self {
+        self.markers = true;
         self
     }
 
@@ -76,6 +85,7 @@ impl Series {
             segments,
             color,
             dashed: false,
+            markers: false,
         }
     }
 }
@@ -303,7 +313,11 @@ macro_rules! draw_chart {
                 if points.is_empty() {
                     continue;
                 }
-                let annotation = if series.dashed {
+                let annotation = if series.markers {
+                    chart
+                        .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                        .map_err(|e| e.to_string())?
+                } else if series.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(points, 8, 5, style))
                         .map_err(|e| e.to_string())?
@@ -314,10 +328,16 @@ macro_rules! draw_chart {
                 };
                 if first && !series.label.is_empty() {
                     let dashed = series.dashed;
+                    let markers = series.markers;
                     annotation
                         .label(series.label.as_str())
                         .legend(move |(x, y)| {
-                            if dashed {
+                            if markers {
+                                PathElement::new(
+                                    vec![(x + 9, y), (x + 13, y)],
+                                    color.stroke_width(8),
+                                )
+                            } else if dashed {
                                 PathElement::new(vec![(x, y), (x + 8, y)], style)
                             } else {
                                 PathElement::new(vec![(x, y), (x + 22, y)], style)
@@ -348,7 +368,11 @@ macro_rules! draw_chart {
 /// Tick labels: plain decimals between 0.01 and 1e4, otherwise `1e-5` style.
 fn tick_label(v: &f64) -> String {
     let a = v.abs();
-    if a == 0.0 || (1e-2..1e4).contains(&a) {
+    // Rounding residue of a tick at zero (e.g. 5.6e-16) is printed as 0.
+    if a < 1e-12 {
+        return "0".to_string();
+    }
+    if (1e-2..1e4).contains(&a) {
         let s = format!("{v:.6}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()
