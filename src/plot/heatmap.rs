@@ -119,6 +119,82 @@ where
     Ok(any_label)
 }
 
+/// Tick label of a linear colour bar: 0 for rounding residue, plain decimals between 0.01 and 1e4, otherwise
+/// scientific notation.
+fn colourbar_tick(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-12 {
+        "0".to_string()
+    } else if (1e-2..1e4).contains(&a) {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+/// Chart type shared by the map figures.
+pub(crate) type MapChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The legend box of the map figures (upper right, white background).
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut MapChart<'a, DB>,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
+}
+
+/// A vertical colour bar over `range` in `area`: `colour_of(value)` fills it, `labels` ticks formatted by
+/// `format`, and `label` as its axis title.
+pub(crate) fn draw_colourbar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    range: (f64, f64),
+    label: &str,
+    labels: usize,
+    format: &dyn Fn(&f64) -> String,
+    colour_of: &dyn Fn(f64) -> RGBColor,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let (lo, hi) = range;
+    let mut cb = ChartBuilder::on(area)
+        .margin_top(45)
+        .margin_bottom(62)
+        .margin_right(30)
+        .y_label_area_size(100)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    cb.configure_mesh()
+        .disable_x_axis()
+        .disable_mesh()
+        .y_desc(label)
+        .y_labels(labels)
+        .y_label_formatter(format)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()?;
+    let steps = 200;
+    cb.draw_series((0..steps).map(|i| {
+        let a = lo + (hi - lo) * i as f64 / steps as f64;
+        let b = lo + (hi - lo) * (i + 1) as f64 / steps as f64;
+        Rectangle::new([(0.0, a), (1.0, b)], colour_of(0.5 * (a + b)).filled())
+    }))?;
+    Ok(())
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &HeatmapFigure<'_>,
@@ -166,38 +242,16 @@ where
     }
     chart.draw_series(cells)?;
     if draw_overlays(&mut chart, &fig.overlays)? {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()?;
+        draw_legend(&mut chart)?;
     }
-    // Colour bar.
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(45)
-        .margin_bottom(62)
-        .margin_right(30)
-        .y_label_area_size(100)
-        .build_cartesian_2d(0.0..1.0, -limit..limit)?;
-    cb.configure_mesh()
-        .disable_x_axis()
-        .disable_mesh()
-        .y_desc(&fig.colourbar_label)
-        .y_labels(7)
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
-        .draw()?;
-    let steps = 200;
-    cb.draw_series((0..steps).map(|i| {
-        let a = -limit + 2.0 * limit * i as f64 / steps as f64;
-        let b = -limit + 2.0 * limit * (i + 1) as f64 / steps as f64;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            diverging(0.5 * (a + b), limit).filled(),
-        )
-    }))?;
+    draw_colourbar(
+        &bar,
+        (-limit, limit),
+        &fig.colourbar_label,
+        7,
+        &|v| colourbar_tick(*v),
+        &|v| diverging(v, limit),
+    )?;
     Ok(())
 }
 

@@ -2,7 +2,7 @@
 //! zones, trajectories, equilibrium points and outlined subdomains.
 
 use super::colour::sequential;
-use super::heatmap::{draw_overlays, Overlay};
+use super::heatmap::{draw_colourbar, draw_legend, draw_overlays, Overlay};
 use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -204,39 +204,17 @@ where
         }
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()?;
+        draw_legend(&mut chart)?;
     }
     // Colour bar for log10 |F|.
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(45)
-        .margin_bottom(62)
-        .margin_right(30)
-        .y_label_area_size(100)
-        .build_cartesian_2d(0.0..1.0, llo..lhi)?;
-    cb.configure_mesh()
-        .disable_x_axis()
-        .disable_mesh()
-        .y_desc(&fig.colourbar_label)
-        .y_labels(6)
-        .y_label_formatter(&|v| format!("{:.1e}", 10f64.powf(*v)))
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
-        .draw()?;
-    let steps = 100;
-    cb.draw_series((0..steps).map(|i| {
-        let a = llo + (lhi - llo) * i as f64 / steps as f64;
-        let b = llo + (lhi - llo) * (i + 1) as f64 / steps as f64;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            sequential((i as f64 + 0.5) / steps as f64).filled(),
-        )
-    }))?;
+    draw_colourbar(
+        &bar,
+        (llo, lhi),
+        &fig.colourbar_label,
+        6,
+        &|v| format!("{:.1e}", 10f64.powf(*v)),
+        &|v| sequential((v - llo) / (lhi - llo)),
+    )?;
     Ok(())
 }
 
