@@ -66,19 +66,22 @@ pub fn sequential(t: f64) -> RGBColor {
     )
 }
 
-/// A qualitative palette for line series.
+/// A colour-blind-friendly palette (Okabe-Ito), indexed by `plot::lines::Series::color`.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+/// Colours for overlays on maps: black first (the main curve), then [`PALETTE`] without its black and yellow.
 pub fn series(index: usize) -> RGBColor {
-    const P: [RGBColor; 8] = [
-        RGBColor(0, 0, 0),
-        RGBColor(0, 114, 178),
-        RGBColor(213, 94, 0),
-        RGBColor(0, 158, 115),
-        RGBColor(204, 121, 167),
-        RGBColor(230, 159, 0),
-        RGBColor(86, 180, 233),
-        RGBColor(120, 120, 120),
-    ];
-    P[index % P.len()]
+    const ORDER: [usize; 6] = [6, 0, 1, 2, 3, 5];
+    PALETTE[ORDER[index % ORDER.len()]]
 }
 
 #[cfg(test)]

@@ -23,17 +23,7 @@ pub enum Scale {
     Log,
 }
 
-/// A colour-blind-friendly palette (Okabe–Ito), indexed by [`Series::color`].
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
-    RGBColor(230, 159, 0),
-    RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
-];
+pub use super::colour::PALETTE;
 
 /// One labelled series: one or several disjoint polylines in one colour and line style.
 #[derive(Debug, Clone, PartialEq)]
