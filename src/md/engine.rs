@@ -14,7 +14,7 @@
 
 use super::collision;
 use super::initial;
-use super::prediction::{contact_time, contact_time_branchless, slab_exit_time};
+use super::prediction::{contact_time, contact_time_branchless, slab_exit_time_branchless};
 use super::scheduler::{QueueKind, Scheduler};
 use super::{KickSchedule, MdSettings};
 use crate::error::{Error, Result};
@@ -29,6 +29,14 @@ use serde::{Deserialize, Serialize};
 pub const NEVER: f64 = f64::MAX;
 
 const NO_PARTNER: u32 = u32::MAX;
+
+/// Member slots per cell for the fast stencil gather (a cell is then `[count, 7 slots]`, 32 bytes).
+const FAST_CAPACITY: usize = 7;
+/// Members copied per cell by the fast gather: a square cell narrower than `2 sqrt(2) r` holds at most 4
+/// non-overlapping centres; a cell found fuller (rounding) sends the prediction to the general path.
+const GATHER_PER_CELL: usize = 4;
+/// Gather buffer: 9 cells of `GATHER_PER_CELL` members.
+const GATHER: usize = 9 * GATHER_PER_CELL;
 
 /// One small disk with its delayed state.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -136,7 +144,9 @@ impl Grid {
         bounds[per_side] = box_side;
         // Pigeonhole: sub-squares of side < sqrt(2) r hold at most one centre; margin for rounding.
         let sub = (width / (std::f64::consts::SQRT_2 * disk_radius) + 1e-9).ceil() as usize;
-        let capacity = sub * sub + 2;
+        // At least FAST_CAPACITY, so that cells up to 2 sqrt(2) r wide use the fixed-stride gather of
+        // `predict_scan` (one cell = 8 u32 = 32 bytes).
+        let capacity = (sub * sub + 2).max(FAST_CAPACITY);
         let cells = per_side * per_side;
         let mut obstacle_start = Vec::with_capacity(cells + 1);
         let mut obstacles = Vec::new();
@@ -682,15 +692,15 @@ impl Engine {
         let mut best = NEVER;
         let mut kind = EventKind::Idle;
         let mut partner = NO_PARTNER;
-        if let Some(s) = slab_exit_time(x, vx, grid.bounds[cx], grid.bounds[cx + 1]) {
-            best = s;
-            kind = EventKind::CrossX;
-        }
-        if let Some(s) = slab_exit_time(y, vy, grid.bounds[cy], grid.bounds[cy + 1]) {
-            if s < best {
-                best = s;
-                kind = EventKind::CrossY;
-            }
+        let exit_x = slab_exit_time_branchless(x, vx, grid.bounds[cx], grid.bounds[cx + 1]);
+        let exit_y = slab_exit_time_branchless(y, vy, grid.bounds[cy], grid.bounds[cy + 1]);
+        // Same choice as testing x first and taking y only if strictly earlier; a table and a minimum, not
+        // branches (which face comes first is a coin toss).
+        let exit = exit_x.min(exit_y);
+        let crossing = [EventKind::CrossX, EventKind::CrossY][(exit_y < exit_x) as usize];
+        if exit < NEVER {
+            best = exit;
+            kind = crossing;
         }
         if d.next_kick < NEVER {
             let s = d.next_kick - t;
@@ -718,38 +728,73 @@ impl Engine {
         let mut best_disk = NEVER;
         let mut best_partner = NO_PARTNER;
         let interior = cx >= 1 && cx + 1 < n && cy >= 1 && cy + 1 < n;
-        for oy in rows {
-            let (ny, sy) = if interior {
-                (cy + oy - 1, 0.0)
-            } else {
-                match (cy + oy).checked_sub(1) {
-                    None => (n - 1, -l),
-                    Some(v) if v == n => (0, l),
-                    Some(v) => (v, 0.0),
+        // Fast path: copy the first `GATHER_PER_CELL` slots of every stencil cell unconditionally into one
+        // buffer and advance by the member count (no loop per cell, so no mispredicted loop exits), then test
+        // the gathered disks in one loop. No periodic shifts in the interior.
+        let mut gathered = [0u32; GATHER];
+        let mut m = 0usize;
+        let mut full = false;
+        if interior && grid.capacity == FAST_CAPACITY {
+            for oy in rows {
+                let row = (cy + oy - 1) * n;
+                for ox in columns {
+                    let base = (row + cx + ox - 1) * (FAST_CAPACITY + 1);
+                    let cell = &grid.members[base..base + FAST_CAPACITY + 1];
+                    let count = cell[0] as usize;
+                    full |= count > GATHER_PER_CELL;
+                    let at = m.min(GATHER - GATHER_PER_CELL);
+                    gathered[at..at + GATHER_PER_CELL]
+                        .copy_from_slice(&cell[1..1 + GATHER_PER_CELL]);
+                    m = at + count.min(GATHER_PER_CELL);
                 }
-            };
-            let row = ny * n;
-            for ox in columns {
-                let (nx, sx) = if interior {
-                    (cx + ox - 1, 0.0)
+            }
+        }
+        if interior && grid.capacity == FAST_CAPACITY && !full {
+            for &j in &gathered[..m] {
+                let e = &self.disks[j as usize];
+                let dtj = t - e.time;
+                let dr = [e.x + e.vx * dtj - x, e.y + e.vy * dtj - y];
+                let dv = [e.vx - vx, e.vy - vy];
+                let s = contact_time_branchless(dr, dv, contact);
+                // Selects rather than a branch (whether a neighbour is approaching is a coin toss).
+                let better = s < best_disk;
+                best_partner = if better { j } else { best_partner };
+                best_disk = if better { s } else { best_disk };
+            }
+        } else {
+            for oy in rows {
+                let (ny, sy) = if interior {
+                    (cy + oy - 1, 0.0)
                 } else {
-                    match (cx + ox).checked_sub(1) {
+                    match (cy + oy).checked_sub(1) {
                         None => (n - 1, -l),
                         Some(v) if v == n => (0, l),
                         Some(v) => (v, 0.0),
                     }
                 };
-                // Disk i itself gives dr = dv = 0, hence b = 0 and "never": no test needed.
-                let (xs, ys) = (x - sx, y - sy);
-                for &j in grid.members(row + nx) {
-                    let e = &self.disks[j as usize];
-                    let dtj = t - e.time;
-                    let dr = [e.x + e.vx * dtj - xs, e.y + e.vy * dtj - ys];
-                    let dv = [e.vx - vx, e.vy - vy];
-                    let s = contact_time_branchless(dr, dv, contact);
-                    if s < best_disk {
-                        best_disk = s;
-                        best_partner = j;
+                let row = ny * n;
+                for ox in columns {
+                    let (nx, sx) = if interior {
+                        (cx + ox - 1, 0.0)
+                    } else {
+                        match (cx + ox).checked_sub(1) {
+                            None => (n - 1, -l),
+                            Some(v) if v == n => (0, l),
+                            Some(v) => (v, 0.0),
+                        }
+                    };
+                    // Disk i itself gives dr = dv = 0, hence b = 0 and "never": no test needed.
+                    let (xs, ys) = (x - sx, y - sy);
+                    for &j in grid.members(row + nx) {
+                        let e = &self.disks[j as usize];
+                        let dtj = t - e.time;
+                        let dr = [e.x + e.vx * dtj - xs, e.y + e.vy * dtj - ys];
+                        let dv = [e.vx - vx, e.vy - vy];
+                        let s = contact_time_branchless(dr, dv, contact);
+                        if s < best_disk {
+                            best_disk = s;
+                            best_partner = j;
+                        }
                     }
                 }
             }

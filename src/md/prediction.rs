@@ -74,6 +74,19 @@ pub fn slab_exit_time(x: f64, v: f64, lower: f64, upper: f64) -> Option<f64> {
     }
 }
 
+/// [`slab_exit_time`] without branches on the sign of `v` (which is a coin toss, so a branch mispredicts
+/// half the time): returns [`f64::MAX`] for `v = 0`, otherwise the same value.
+#[inline(always)]
+pub fn slab_exit_time_branchless(x: f64, v: f64, lower: f64, upper: f64) -> f64 {
+    let face = if v > 0.0 { upper } else { lower };
+    let t = ((face - x) / v).max(0.0);
+    if v != 0.0 {
+        t
+    } else {
+        f64::MAX
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,5 +136,18 @@ mod tests {
         assert_eq!(slab_exit_time(0.5, 0.5, 0.0, 2.0), Some(3.0));
         assert_eq!(slab_exit_time(0.5, -0.5, 0.0, 2.0), Some(1.0));
         assert_eq!(slab_exit_time(0.5, 0.0, 0.0, 2.0), None);
+        for (x, v) in [
+            (0.5, 0.5),
+            (0.5, -0.5),
+            (0.5, 0.0),
+            (2.0, 1.0),
+            (0.0, -1.0),
+            (-1e-12, -1.0),
+        ] {
+            assert_eq!(
+                slab_exit_time(x, v, 0.0, 2.0).unwrap_or(f64::MAX),
+                slab_exit_time_branchless(x, v, 0.0, 2.0)
+            );
+        }
     }
 }
