@@ -165,9 +165,13 @@ mod tests {
 
 /// A calendar queue (Brown 1988) of `(time, disk)` with one entry per disk: a ring of buckets of width `w`
 /// covering a window of `buckets * w` from the current bucket, unsorted within a bucket (a bucket holds about
-/// two entries; intrusive doubly linked lists, so no allocation), and an overflow list beyond the window.
-/// Insert, remove and pop are O(1) on average. The width is set when the queue is built, from the mean delay
-/// of the events.
+/// two entries), and an overflow list beyond the window. Insert, remove and pop are O(1) on average. The width
+/// is set when the queue is built, from the mean delay of the events.
+///
+/// The buckets are intrusive doubly linked lists without branches: node `d < N` is disk `d`, node `N` is a
+/// shared end marker (its `previous` slot absorbs the writes of unlinking a last element) and node `N + 1 + b`
+/// is the head sentinel of bucket `b` (the last bucket is the overflow list), so linking and unlinking never
+/// test for the ends of a list (those tests were coin tosses, a quarter of all mispredicted branches).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct CalendarQueue {
     width: f64,
@@ -175,17 +179,13 @@ pub struct CalendarQueue {
     /// Absolute bucket number of the current bucket.
     current: u64,
     times: Vec<f64>,
-    /// Bucket of each disk (`OVERFLOW` = the overflow list).
-    bucket_of: Vec<u32>,
+    /// Successor of each node (disks, end marker, bucket sentinels).
     next: Vec<u32>,
+    /// Predecessor of each disk node and of the end marker (a disk's predecessor is a disk or a sentinel).
     previous: Vec<u32>,
-    /// Head of each bucket's list; the last entry is the overflow list.
-    heads: Vec<u32>,
     /// Cached earliest entry of the current bucket (cleared when it is removed).
     cached: Option<(f64, u32)>,
 }
-
-const NONE: u32 = u32::MAX;
 
 impl CalendarQueue {
     /// Build from the event time of every disk, at current time `now`.
@@ -205,18 +205,18 @@ impl CalendarQueue {
         // About two entries per bucket; a window of 8 N buckets (16 mean event delays).
         let width = 2.0 * mean / n as f64;
         let count = (8 * n).next_power_of_two().max(16);
+        let disks = times.len();
+        let end = disks as u32;
         let mut queue = CalendarQueue {
             width,
             mask: count as u64 - 1,
             current: (now / width).floor().max(0.0) as u64,
             times: times.to_vec(),
-            bucket_of: vec![NONE; times.len()],
-            next: vec![NONE; times.len()],
-            previous: vec![NONE; times.len()],
-            heads: vec![NONE; count + 1],
+            next: vec![end; disks + 1 + count + 1],
+            previous: vec![end; disks + 1],
             cached: None,
         };
-        for disk in 0..times.len() {
+        for disk in 0..disks {
             queue.insert(disk as u32);
         }
         queue
@@ -238,28 +238,41 @@ impl CalendarQueue {
     #[inline(always)]
     fn absolute_bucket(&self, time: f64) -> u64 {
         let b = time / self.width;
-        if b >= 1.8e19 {
+        // Beyond 2^62 buckets everything is overflow anyway; below it the cheap signed conversion is exact
+        // (an f64 to u64 conversion costs a branch and two conversions on x86-64).
+        if b >= 4.6e18 {
             u64::MAX
         } else {
-            (b.max(0.0) as u64).max(self.current)
+            (b.max(0.0) as i64 as u64).max(self.current)
         }
     }
 
+    /// The end marker node.
+    #[inline(always)]
+    fn end(&self) -> u32 {
+        self.times.len() as u32
+    }
+
+    /// The sentinel node of bucket `bucket` (`buckets` = the overflow list).
+    #[inline(always)]
+    fn sentinel(&self, bucket: usize) -> usize {
+        self.times.len() + 1 + bucket
+    }
+
+    /// The overflow list's bucket number.
     #[inline(always)]
     fn overflow(&self) -> usize {
-        self.heads.len() - 1
+        self.mask as usize + 1
     }
 
     #[inline(always)]
     fn link(&mut self, disk: u32, bucket: usize) {
-        let head = self.heads[bucket];
+        let s = self.sentinel(bucket);
+        let head = self.next[s];
         self.next[disk as usize] = head;
-        self.previous[disk as usize] = NONE;
-        if head != NONE {
-            self.previous[head as usize] = disk;
-        }
-        self.heads[bucket] = disk;
-        self.bucket_of[disk as usize] = bucket as u32;
+        self.previous[disk as usize] = s as u32;
+        self.previous[head as usize] = disk;
+        self.next[s] = disk;
     }
 
     #[inline(always)]
@@ -285,14 +298,8 @@ impl CalendarQueue {
     fn remove(&mut self, disk: u32) {
         let d = disk as usize;
         let (p, n) = (self.previous[d], self.next[d]);
-        if p == NONE {
-            self.heads[self.bucket_of[d] as usize] = n;
-        } else {
-            self.next[p as usize] = n;
-        }
-        if n != NONE {
-            self.previous[n as usize] = p;
-        }
+        self.next[p as usize] = n;
+        self.previous[n as usize] = p;
         if let Some(c) = self.cached {
             if c.1 == disk {
                 self.cached = None;
@@ -317,21 +324,23 @@ impl CalendarQueue {
         if let Some(c) = self.cached {
             return Some(c);
         }
+        let end = self.end();
         let mut empty_steps = 0u64;
         loop {
             let index = (self.current & self.mask) as usize;
-            let mut best: Option<(f64, u32)> = None;
-            let mut d = self.heads[index];
-            while d != NONE {
-                let e = (self.times[d as usize], d);
-                if best.is_none_or(|b| less(e, b)) {
-                    best = Some(e);
-                }
+            let mut d = self.next[self.sentinel(index)];
+            if d != end {
+                let mut best = (self.times[d as usize], d);
                 d = self.next[d as usize];
-            }
-            if let Some(b) = best {
-                self.cached = Some(b);
-                return best;
+                while d != end {
+                    let e = (self.times[d as usize], d);
+                    if less(e, best) {
+                        best = e;
+                    }
+                    d = self.next[d as usize];
+                }
+                self.cached = Some(best);
+                return Some(best);
             }
             self.current += 1;
             empty_steps += 1;
@@ -346,17 +355,18 @@ impl CalendarQueue {
     /// Move overflow entries that now fall in the window into buckets; if `jump`, first move the current
     /// bucket to the earliest overflow entry (the ring was empty).
     fn refill_from_overflow(&mut self, jump: bool) {
-        let o = self.overflow();
-        if self.heads[o] == NONE {
+        let end = self.end();
+        let s = self.sentinel(self.overflow());
+        if self.next[s] == end {
             return;
         }
         let mut pending = Vec::new();
-        let mut d = self.heads[o];
-        while d != NONE {
+        let mut d = self.next[s];
+        while d != end {
             pending.push(d);
             d = self.next[d as usize];
         }
-        self.heads[o] = NONE;
+        self.next[s] = end;
         if jump {
             let earliest = pending
                 .iter()
@@ -370,19 +380,22 @@ impl CalendarQueue {
         }
     }
 
-    /// Check the lists (used by `validate_state`): every disk reachable exactly once from its bucket's head.
+    /// Check the lists (used by `validate_state`): every disk reachable exactly once from a bucket sentinel,
+    /// with consistent back links.
     pub fn is_consistent(&self) -> bool {
-        let mut seen = vec![false; self.times.len()];
-        for (b, &head) in self.heads.iter().enumerate() {
-            let mut d = head;
-            let mut previous = NONE;
-            while d != NONE {
+        let disks = self.times.len();
+        let end = self.end();
+        if self.next.len() != disks + 1 + self.overflow() + 1 || self.previous.len() != disks + 1 {
+            return false;
+        }
+        let mut seen = vec![false; disks];
+        for b in 0..=self.overflow() {
+            let s = self.sentinel(b) as u32;
+            let mut previous = s;
+            let mut d = self.next[s as usize];
+            while d != end {
                 let i = d as usize;
-                if i >= seen.len()
-                    || seen[i]
-                    || self.bucket_of[i] as usize != b
-                    || self.previous[i] != previous
-                {
+                if i >= disks || seen[i] || self.previous[i] != previous {
                     return false;
                 }
                 seen[i] = true;
