@@ -28,7 +28,7 @@
 //!
 //! # Design (docs/md-engine.md, "Design hints")
 //! * [`prediction`]: pure time-of-impact functions returning `Option<f64>`; [`collision`]: collision rules
-//!   returning velocity changes (impulse records); [`scheduler`]: an indexed binary heap holding exactly one
+//!   returning velocity changes (impulse records); [`scheduler`]: a calendar queue (intrusive bucket lists; a 4-ary heap is the selectable baseline) holding exactly one
 //!   event per disk; [`engine`]: delayed states, cell list with crossing events, intruders as obstacles
 //!   registered in the cells they reach, lazy invalidation by per-disk counters, periodic re-sort by cell.
 //! * [`simulation`]: the measurement driver (warm-up, intervals, observers, checkpoints) and its results;

@@ -217,38 +217,23 @@ impl Panel {
 /// [`Error::Plot`] for an unknown extension, a panel without any plottable point, or a backend failure;
 /// [`Error::Io`] if the parent folder cannot be created.
 pub fn render(path: &Path, panels: &[Panel], size: (u32, u32)) -> Result<()> {
-    super::register_fonts();
-    let plot_error = |message: String| Error::Plot {
-        path: path.to_path_buf(),
-        message,
-    };
     if panels.is_empty() {
-        return Err(plot_error("no panels to draw".into()));
+        return Err(Error::Plot {
+            path: path.to_path_buf(),
+            message: "no panels to draw".into(),
+        });
     }
-    if let Some(parent) = path.parent() {
-        if !parent.as_os_str().is_empty() {
-            std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        }
-    }
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    match extension.as_deref() {
-        Some("png") => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw_all(&root, panels).map_err(plot_error)?;
-            root.present().map_err(|e| plot_error(e.to_string()))
-        }
-        Some("svg") => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            draw_all(&root, panels).map_err(plot_error)?;
-            root.present().map_err(|e| plot_error(e.to_string()))
-        }
-        _ => Err(plot_error(
-            "unknown figure format: use a .png or .svg file name".into(),
-        )),
-    }
+    super::render_figure!(path, size, draw_all_boxed(panels))
+}
+
+fn draw_all_boxed<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panels: &[Panel],
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    draw_all(root, panels).map_err(Into::into)
 }
 
 fn draw_all<DB: DrawingBackend>(
