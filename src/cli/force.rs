@@ -14,18 +14,10 @@ pub const CONVENTIONS: &str = "f_x, f_y: Cartesian force ON each intruder along 
      F_AB = -(f_A . e_AB), e_AB the unit vector from A to B, is SSW12's pair force: F_AB > 0 repulsion, F_AB < 0 \
      attraction";
 
-/// State-point and model flags shared by `force` and `nonadditivity`; each overrides the configuration file.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ModelFlags {
-    /// Packing fraction phi of the small disks (overrides the file's `phi`).
-    #[arg(long)]
-    pub phi: Option<f64>,
-    /// Restitution coefficient alpha (overrides the file's `alpha`).
-    #[arg(long)]
-    pub alpha: Option<f64>,
-    /// Mean-field temperature T_0 (default 1; forces are proportional to it).
-    #[arg(long)]
-    pub temperature: Option<f64>,
+/// Model switches shared by every force-based command (`force`, `nonadditivity`, `phase`, `field`); each flag
+/// overrides the configuration file's `[model]` (or the defaults).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ModelSwitchFlags {
     /// k dependence of the integrand: full g_ex(k) (default) or the leading G2/k^2 (docs/theory.md 9.4).
     #[arg(long, value_enum)]
     pub model: Option<KDependence>,
@@ -41,6 +33,50 @@ pub struct ModelFlags {
     /// Mean free path in the cutoff r* = max(2r, l): mean-speed (default) or thermal-speed.
     #[arg(long, value_enum)]
     pub mean_free_path: Option<MeanFreePath>,
+}
+
+impl ModelSwitchFlags {
+    /// `options` with the given flags applied.
+    pub fn apply(&self, mut options: ModelOptions) -> ModelOptions {
+        if let Some(model) = self.model {
+            options.k_dependence = model;
+        }
+        if let Some(normalisation) = self.normalisation {
+            options.normalisation = normalisation;
+        }
+        if self.no_subtract_equilibrium {
+            options.subtract_equilibrium = false;
+        }
+        if self.kick_t_noise {
+            options.kick_temperature_noise = true;
+        }
+        if let Some(mean_free_path) = self.mean_free_path {
+            options.mean_free_path = mean_free_path;
+        }
+        options
+    }
+
+    /// The defaults with the given flags applied.
+    pub fn options(&self) -> ModelOptions {
+        self.apply(ModelOptions::default())
+    }
+}
+
+/// State-point and model flags shared by `force` and `nonadditivity`; each overrides the configuration file.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelFlags {
+    /// Packing fraction phi of the small disks (overrides the file's `phi`).
+    #[arg(long)]
+    pub phi: Option<f64>,
+    /// Restitution coefficient alpha (overrides the file's `alpha`).
+    #[arg(long)]
+    pub alpha: Option<f64>,
+    /// Mean-field temperature T_0 (default 1; forces are proportional to it).
+    #[arg(long)]
+    pub temperature: Option<f64>,
+    /// Model switches.
+    #[command(flatten)]
+    pub switches: ModelSwitchFlags,
 }
 
 /// Everything a force computation needs, resolved from a file and flags.
@@ -76,22 +112,7 @@ impl ModelFlags {
             },
             (None, None),
         )?;
-        let mut options = file.model;
-        if let Some(model) = self.model {
-            options.k_dependence = model;
-        }
-        if let Some(normalisation) = self.normalisation {
-            options.normalisation = normalisation;
-        }
-        if self.no_subtract_equilibrium {
-            options.subtract_equilibrium = false;
-        }
-        if self.kick_t_noise {
-            options.kick_temperature_noise = true;
-        }
-        if let Some(mean_free_path) = self.mean_free_path {
-            options.mean_free_path = mean_free_path;
-        }
+        let options = self.switches.apply(file.model);
         let configuration = file
             .configuration(point.disk_radius())?
             .ok_or_else(|| {

@@ -11,7 +11,6 @@ use crate::theory::maps::phase::{
     interface_only, interface_polyline, phase_slice, InterfacePoint, Parameter, PhaseSlice, Plane,
 };
 use crate::theory::maps::surface::interface_surface;
-use crate::theory::{KDependence, MeanFreePath, ModelOptions, Normalisation};
 use crate::Error;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -141,47 +140,7 @@ pub fn sweep_settings() -> TableSettings {
 }
 
 /// Model switches of `phase` (the state point and geometry are the axes, so only the model flags remain).
-#[derive(Debug, Clone, Default, clap::Args)]
-pub struct PhaseModelFlags {
-    /// k dependence of the integrand: full g_ex(k) (default) or the leading G2/k^2 (docs/theory.md 9.4).
-    #[arg(long, value_enum)]
-    pub model: Option<KDependence>,
-    /// Normalisation of Eq. (2): physical (default) or literal (docs/theory.md 9.1).
-    #[arg(long, value_enum)]
-    pub normalisation: Option<Normalisation>,
-    /// Keep the local-equilibrium plateau g_eq in g (docs/theory.md 9.2; default: subtract it).
-    #[arg(long)]
-    pub no_subtract_equilibrium: bool,
-    /// Include the kick noise in the temperature equation (docs/theory.md 9.3; default off).
-    #[arg(long)]
-    pub kick_t_noise: bool,
-    /// Mean free path in the cutoff r* = max(2r, l): mean-speed (default) or thermal-speed.
-    #[arg(long, value_enum)]
-    pub mean_free_path: Option<MeanFreePath>,
-}
-
-impl PhaseModelFlags {
-    /// The model switches: defaults overridden by the flags.
-    pub fn options(&self) -> ModelOptions {
-        let mut options = ModelOptions::default();
-        if let Some(m) = self.model {
-            options.k_dependence = m;
-        }
-        if let Some(n) = self.normalisation {
-            options.normalisation = n;
-        }
-        if self.no_subtract_equilibrium {
-            options.subtract_equilibrium = false;
-        }
-        if self.kick_t_noise {
-            options.kick_temperature_noise = true;
-        }
-        if let Some(m) = self.mean_free_path {
-            options.mean_free_path = m;
-        }
-        options
-    }
-}
+pub use crate::cli::force::ModelSwitchFlags as PhaseModelFlags;
 
 /// Default grid: 60 x 60 nodes.
 pub const DEFAULT_GRID: GridSize = GridSize { nx: 60, ny: 60 };
