@@ -125,7 +125,7 @@ fn colourbar_tick(v: f64) -> String {
     let a = v.abs();
     if a < 1e-12 {
         "0".to_string()
-    } else if (1e-2..1e4).contains(&a) {
+    } else if (0.0095..1e4).contains(&a) {
         let s = format!("{v:.4}");
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {

@@ -347,7 +347,7 @@ fn tick_label(v: &f64) -> String {
     if a < 1e-12 {
         return "0".to_string();
     }
-    if (1e-2..1e4).contains(&a) {
+    if (0.0095..1e4).contains(&a) {
         let s = format!("{v:.6}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()
