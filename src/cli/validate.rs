@@ -23,6 +23,10 @@ pub struct Args {
     /// Quick-mode budget in minutes of simulation (overrides the plan).
     #[arg(long)]
     pub minutes: Option<f64>,
+    /// Quick mode: stop a point once the standard error of its force falls below this (T_0/r; overrides the
+    /// plan's `target_error`).
+    #[arg(long)]
+    pub target_error: Option<f64>,
     /// Replicas per point (overrides the plan; they run in parallel).
     #[arg(long)]
     pub replicas: Option<usize>,
@@ -136,6 +140,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     if let Some(m) = args.minutes {
         plan.quick_minutes = m;
+    }
+    if let Some(e) = args.target_error {
+        if e.is_nan() || e < 0.0 {
+            return Err(Error::out_of_range("target-error", e, "target-error >= 0 (T_0/r)").into());
+        }
+        plan.target_error = e;
     }
     if let Some(r) = args.replicas {
         plan.replicas = r;
