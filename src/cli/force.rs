@@ -2,7 +2,6 @@
 //! (docs/theory.md sections 6.3 and 6.5).
 
 use crate::io::config::{ConfigFile, StateOverrides};
-use crate::io::csv_out::provenance_lines;
 use crate::theory::casimir::{pair_force, IntruderForce, PressureTable};
 use crate::theory::{DrivenFluid, KDependence, MeanFreePath, ModelOptions, Normalisation};
 use crate::{Configuration, Error, StatePoint};
@@ -179,24 +178,7 @@ pub fn write_csv(
     columns: &[&str],
     rows: &[Vec<String>],
 ) -> crate::Result<()> {
-    let mut text = String::new();
-    for line in provenance_lines().iter().chain(header_lines) {
-        text.push_str("# ");
-        text.push_str(line);
-        text.push('\n');
-    }
-    text.push_str(&columns.join(","));
-    text.push('\n');
-    for row in rows {
-        text.push_str(&row.join(","));
-        text.push('\n');
-    }
-    if let Some(parent) = out.parent() {
-        if !parent.as_os_str().is_empty() {
-            std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        }
-    }
-    std::fs::write(out, text).map_err(|e| Error::io(out, e))
+    crate::io::csv_out::write_text_table(Some(out), header_lines, columns, rows)
 }
 
 /// Arguments of `grancasimir force`.

@@ -22,6 +22,23 @@ pub fn write_table(
     columns: &[&str],
     rows: &[Vec<f64>],
 ) -> Result<()> {
+    let cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|row| row.iter().map(|v| format!("{v}")).collect())
+        .collect();
+    write_text_table(out, header_lines, columns, &cells)
+}
+
+/// As [`write_table`] with cells already formatted (names, mixed types). The parent folder of a file is created.
+///
+/// # Errors
+/// The file (or stdout) cannot be written.
+pub fn write_text_table(
+    out: Option<&Path>,
+    header_lines: &[String],
+    columns: &[&str],
+    rows: &[Vec<String>],
+) -> Result<()> {
     let mut text = String::new();
     for line in provenance_lines().iter().chain(header_lines) {
         text.push_str("# ");
@@ -31,8 +48,7 @@ pub fn write_table(
     text.push_str(&columns.join(","));
     text.push('\n');
     for row in rows {
-        let cells: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
-        text.push_str(&cells.join(","));
+        text.push_str(&row.join(","));
         text.push('\n');
     }
     match out {

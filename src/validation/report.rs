@@ -571,15 +571,7 @@ fn write_csv(
     columns: &[&str],
     rows: Vec<Vec<String>>,
 ) -> Result<()> {
-    let mut text = String::new();
-    for h in header {
-        let _ = writeln!(text, "# {h}");
-    }
-    let _ = writeln!(text, "{}", columns.join(","));
-    for r in rows {
-        let _ = writeln!(text, "{}", r.join(","));
-    }
-    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+    crate::io::csv_out::write_text_table(Some(path), header, columns, &rows)
 }
 
 /// Provenance recorded in every file.
@@ -608,8 +600,7 @@ pub fn write_report(
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut files = Vec::new();
     let header = vec![
-        format!("grancasimir {} validate ({:?} mode)", env!("CARGO_PKG_VERSION"), outcome.mode),
-        format!("command: {}", provenance.command),
+        format!("validate ({:?} mode); recorded command: {}", outcome.mode, provenance.command),
         format!("commit: {}  date: {}", provenance.commit, provenance.date),
         "forces in T_0/r (theory at_ts = theory at T_0 times T_s/T_0); F_AB > 0 is repulsion; errors are 1 standard error (block averaging)".to_string(),
     ];
