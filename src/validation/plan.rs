@@ -43,6 +43,9 @@ pub struct ValidationPlan {
     pub quick_minutes: f64,
     /// Quick mode: target standard error of the force (T_0/r) at which a point stops early (0: none).
     pub target_error: f64,
+    /// Quick mode: intervals per replica before a point may stop early (limits the bias of stopping on a
+    /// fluctuation that looks significant).
+    pub min_intervals: usize,
     /// Full mode: intervals per point, summed over replicas.
     pub full_intervals: usize,
     /// Independent replicas per point (run in parallel).
@@ -68,6 +71,7 @@ impl Default for ValidationPlan {
             triple_distances: [30.0, 70.0],
             quick_minutes: 13.0,
             target_error: 0.0,
+            min_intervals: 100,
             full_intervals: 12_000,
             replicas: 2,
             seed: 1,

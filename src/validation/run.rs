@@ -131,7 +131,7 @@ fn target_statistics(sims: &[Simulation], point: &PlanPoint) -> Option<SeriesSta
 
 /// Run one point: `replicas` simulations in parallel, in chunks of intervals, until the stop rule fires.
 ///
-/// Quick mode stops at the point's time `budget`, or earlier once at least 20 intervals per replica resolve the
+/// Quick mode stops at the point's time `budget`, or earlier once at least `min_intervals` per replica resolve the
 /// sign of the target at 3 sigma (or reach `target_error`). Full mode runs `full_intervals` intervals.
 ///
 /// # Errors
@@ -183,8 +183,8 @@ pub fn run_point(
         match mode {
             Mode::Quick => {
                 progress((elapsed.as_secs_f64() / budget.as_secs_f64()).min(1.0));
-                if let Some(t) =
-                    target_statistics(&sims, point).filter(|t| done >= 20 && t.standard_error > 0.0)
+                if let Some(t) = target_statistics(&sims, point)
+                    .filter(|t| done >= plan.min_intervals && t.standard_error > 0.0)
                 {
                     if t.mean.abs() >= 3.0 * t.standard_error {
                         break StopCause::SignResolved;
