@@ -131,6 +131,31 @@ pub struct StopRule {
     pub time_budget: Option<Duration>,
 }
 
+impl StopRule {
+    /// The criterion that ends a run once `min_intervals` are done, or `None` to go on. `watched` holds the
+    /// statistics of the quantities whose sign or error is judged (every one must meet the criterion);
+    /// `elapsed` is the wall time spent. `max_intervals` is the caller's to check.
+    pub fn decide(&self, watched: &[SeriesStatistics], elapsed: Duration) -> Option<StopReason> {
+        let all = |test: &dyn Fn(&SeriesStatistics) -> bool| {
+            !watched.is_empty() && watched.iter().all(|s| s.standard_error > 0.0 && test(s))
+        };
+        if let Some(z) = self.resolve_sign_at {
+            if all(&|s| s.mean.abs() > z * s.standard_error) {
+                return Some(StopReason::SignResolved);
+            }
+        }
+        if let Some(e) = self.target_error {
+            if all(&|s| s.standard_error < e) {
+                return Some(StopReason::TargetError);
+            }
+        }
+        match self.time_budget {
+            Some(b) if elapsed >= b => Some(StopReason::TimeBudget),
+            _ => None,
+        }
+    }
+}
+
 /// Why an adaptive run stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StopReason {
@@ -354,27 +379,9 @@ impl Simulation {
                 continue;
             }
             let results = self.results();
-            if let Some(z) = rule.resolve_sign_at {
-                if results.forces.iter().all(|f| {
-                    f.force_x.standard_error > 0.0
-                        && f.force_x.mean.abs() > z * f.force_x.standard_error
-                }) {
-                    return StopReason::SignResolved;
-                }
-            }
-            if let Some(e) = rule.target_error {
-                if results
-                    .forces
-                    .iter()
-                    .all(|f| f.force_x.standard_error > 0.0 && f.force_x.standard_error < e)
-                {
-                    return StopReason::TargetError;
-                }
-            }
-            if let Some(b) = rule.time_budget {
-                if started.elapsed() >= b {
-                    return StopReason::TimeBudget;
-                }
+            let watched: Vec<SeriesStatistics> = results.forces.iter().map(|f| f.force_x).collect();
+            if let Some(reason) = rule.decide(&watched, started.elapsed()) {
+                return reason;
             }
         }
     }

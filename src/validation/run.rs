@@ -3,7 +3,8 @@
 use super::plan::{Mode, PlanPoint, PointKind, ValidationPlan};
 use crate::error::Result;
 use crate::md::{
-    ForceStatistics, MdSettings, Results, SeriesStatistics, Simulation, StructureFactors,
+    ForceStatistics, MdSettings, Results, SeriesStatistics, Simulation, StopReason, StopRule,
+    StructureFactors,
 };
 use crate::state_point::StatePoint;
 use rayon::prelude::*;
@@ -183,18 +184,23 @@ pub fn run_point(
         match mode {
             Mode::Quick => {
                 progress((elapsed.as_secs_f64() / budget.as_secs_f64()).min(1.0));
-                if let Some(t) = target_statistics(&sims, point)
-                    .filter(|t| done >= plan.min_intervals && t.standard_error > 0.0)
-                {
-                    if t.mean.abs() >= 3.0 * t.standard_error {
-                        break StopCause::SignResolved;
-                    }
-                    if plan.target_error > 0.0 && t.standard_error <= plan.target_error {
-                        break StopCause::TargetError;
-                    }
-                }
-                if elapsed >= budget {
-                    break StopCause::TimeBudget;
+                let watched: Vec<SeriesStatistics> = if done >= plan.min_intervals {
+                    target_statistics(&sims, point).into_iter().collect()
+                } else {
+                    Vec::new()
+                };
+                let rule = StopRule {
+                    min_intervals: plan.min_intervals,
+                    max_intervals: usize::MAX,
+                    resolve_sign_at: Some(3.0),
+                    target_error: (plan.target_error > 0.0).then_some(plan.target_error),
+                    time_budget: Some(budget),
+                };
+                match rule.decide(&watched, elapsed) {
+                    Some(StopReason::SignResolved) => break StopCause::SignResolved,
+                    Some(StopReason::TargetError) => break StopCause::TargetError,
+                    Some(StopReason::TimeBudget) => break StopCause::TimeBudget,
+                    Some(StopReason::MaxIntervals) | None => {}
                 }
             }
             Mode::Full => progress(done as f64 / per_replica_limit as f64),
