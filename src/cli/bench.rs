@@ -4,7 +4,8 @@
 //! per disk per Enskog collision time, per-disk schedule) at phi = 0.24 and 0.66, then a scaling series at
 //! phi = 0.66 with the same intruder pair and the box side scaled so that N = 1000 ... 100000. Each system is
 //! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
-//! utime + stime from /proc/thread-self/stat (clock ticks of 1/100 s); on systems without it, wall time.
+//! run time from /proc/thread-self/schedstat (nanoseconds; else utime + stime from /proc/thread-self/stat, clock
+//! ticks of 1/100 s); on systems without either, wall time.
 
 use crate::md::scheduler::QueueKind;
 use crate::md::{KickSchedule, MdSettings, Simulation};
@@ -45,8 +46,18 @@ pub struct Args {
     pub verbose: bool,
 }
 
-/// CPU seconds used by this thread so far.
+/// CPU seconds used by this thread so far: the scheduler's run time in nanoseconds from
+/// /proc/thread-self/schedstat, else utime + stime from /proc/thread-self/stat (clock ticks of 1/100 s).
 pub fn thread_cpu_seconds() -> Option<f64> {
+    if let Ok(s) = std::fs::read_to_string("/proc/thread-self/schedstat") {
+        if let Some(ns) = s
+            .split_whitespace()
+            .next()
+            .and_then(|v| v.parse::<u64>().ok())
+        {
+            return Some(ns as f64 * 1e-9);
+        }
+    }
     let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
     // Fields after the command name (which is in parentheses and may contain spaces).
     let rest = &stat[stat.rfind(')')? + 2..];
@@ -155,7 +166,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         });
         let r = rows[rows.len() / 2];
         println!(
-            "{},{},{},{},{:.2},{:.0}",
+            "{},{},{},{},{:.4},{:.0}",
             r.n,
             r.phi,
             r.alpha,

@@ -175,6 +175,9 @@ mod tests {
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct CalendarQueue {
     width: f64,
+    /// `1 / width`: bucket numbers are `floor(t * inverse_width)` everywhere (a multiplication instead of a
+    /// division on the hot path; still monotonic in `t`, which is all the queue needs).
+    inverse_width: f64,
     mask: u64,
     /// Absolute bucket number of the current bucket.
     current: u64,
@@ -207,10 +210,12 @@ impl CalendarQueue {
         let count = (8 * n).next_power_of_two().max(16);
         let disks = times.len();
         let end = disks as u32;
+        let inverse_width = 1.0 / width;
         let mut queue = CalendarQueue {
             width,
+            inverse_width,
             mask: count as u64 - 1,
-            current: (now / width).floor().max(0.0) as u64,
+            current: (now * inverse_width).floor().max(0.0) as u64,
             times: times.to_vec(),
             next: vec![end; disks + 1 + count + 1],
             previous: vec![end; disks + 1],
@@ -237,7 +242,7 @@ impl CalendarQueue {
 
     #[inline(always)]
     fn absolute_bucket(&self, time: f64) -> u64 {
-        let b = time / self.width;
+        let b = time * self.inverse_width;
         // Beyond 2^62 buckets everything is overflow anyway; below it the cheap signed conversion is exact
         // (an f64 to u64 conversion costs a branch and two conversions on x86-64).
         if b >= 4.6e18 {
@@ -372,7 +377,7 @@ impl CalendarQueue {
                 .iter()
                 .map(|&d| self.times[d as usize])
                 .fold(f64::MAX, f64::min);
-            let b = (earliest / self.width).min(1.8e19) as u64;
+            let b = (earliest * self.inverse_width).min(1.8e19) as u64;
             self.current = self.current.max(b);
         }
         for d in pending {
