@@ -14,7 +14,7 @@
 
 use super::collision;
 use super::initial;
-use super::prediction::{contact_time, contact_time_branchless, slab_exit_time_branchless};
+use super::prediction::{contact_time, contact_time_branchless, contact_time_two, slab_exit_times};
 use super::scheduler::{QueueKind, Scheduler};
 use super::{KickSchedule, MdSettings};
 use crate::error::{Error, Result};
@@ -692,8 +692,12 @@ impl Engine {
         let mut best = NEVER;
         let mut kind = EventKind::Idle;
         let mut partner = NO_PARTNER;
-        let exit_x = slab_exit_time_branchless(x, vx, grid.bounds[cx], grid.bounds[cx + 1]);
-        let exit_y = slab_exit_time_branchless(y, vy, grid.bounds[cy], grid.bounds[cy + 1]);
+        let [exit_x, exit_y] = slab_exit_times(
+            [x, y],
+            [vx, vy],
+            [grid.bounds[cx], grid.bounds[cy]],
+            [grid.bounds[cx + 1], grid.bounds[cy + 1]],
+        );
         // Same choice as testing x first and taking y only if strictly earlier; a table and a minimum, not
         // branches (which face comes first is a coin toss).
         let exit = exit_x.min(exit_y);
@@ -702,13 +706,12 @@ impl Engine {
             best = exit;
             kind = crossing;
         }
-        if d.next_kick < NEVER {
-            let s = d.next_kick - t;
-            if s < best {
-                best = s.max(0.0);
-                kind = EventKind::Kick;
-            }
-        }
+        // Whether the kick comes first is a coin toss: a table and a minimum again (`next_kick = NEVER`
+        // gives `s = NEVER`, which never wins).
+        let s = d.next_kick - t;
+        let kick_first = s < best;
+        best = best.min(s.max(0.0));
+        kind = [kind, EventKind::Kick][kick_first as usize];
         let start = grid.obstacle_start[cell] as usize;
         let end = grid.obstacle_start[cell + 1] as usize;
         for &k in &grid.obstacles[start..end] {
@@ -750,16 +753,27 @@ impl Engine {
             }
         }
         if interior && grid.capacity == FAST_CAPACITY && !full {
-            for &j in &gathered[..m] {
-                let e = &self.disks[j as usize];
-                let dtj = t - e.time;
-                let dr = [e.x + e.vx * dtj - x, e.y + e.vy * dtj - y];
-                let dv = [e.vx - vx, e.vy - vy];
-                let s = contact_time_branchless(dr, dv, contact);
+            // Two neighbours at a time (vector square root and division); a second lane past `m` holds some
+            // valid disk index of the buffer and is masked to "never". The minimum is taken in buffer order.
+            for pair in 0..m.div_ceil(2) {
+                let (j0, j1) = (gathered[2 * pair], gathered[2 * pair + 1]);
+                let (e0, e1) = (&self.disks[j0 as usize], &self.disks[j1 as usize]);
+                let (dt0, dt1) = (t - e0.time, t - e1.time);
+                let s = contact_time_two(
+                    [e0.x + e0.vx * dt0 - x, e1.x + e1.vx * dt1 - x],
+                    [e0.y + e0.vy * dt0 - y, e1.y + e1.vy * dt1 - y],
+                    [e0.vx - vx, e1.vx - vx],
+                    [e0.vy - vy, e1.vy - vy],
+                    contact,
+                );
+                let s1 = if 2 * pair + 1 < m { s[1] } else { NEVER };
                 // Selects rather than a branch (whether a neighbour is approaching is a coin toss).
-                let better = s < best_disk;
-                best_partner = if better { j } else { best_partner };
-                best_disk = if better { s } else { best_disk };
+                let better = s[0] < best_disk;
+                best_partner = if better { j0 } else { best_partner };
+                best_disk = if better { s[0] } else { best_disk };
+                let better = s1 < best_disk;
+                best_partner = if better { j1 } else { best_partner };
+                best_disk = if better { s1 } else { best_disk };
             }
         } else {
             for oy in rows {
@@ -799,38 +813,32 @@ impl Engine {
                 }
             }
         }
-        let mut candidate_time = if best_disk == NEVER {
-            NEVER
-        } else {
-            t + best_disk
-        };
+        // Selects and minima below, not branches (each choice is a coin toss). `t + NEVER` is `NEVER` for
+        // every reachable `t`.
+        let mut candidate_time = t + best_disk;
+        let counter = self.disks[(best_partner as usize).min(self.disks.len() - 1)].counter;
         let mut candidate_counter = if best_partner == NO_PARTNER {
             0
         } else {
-            self.disks[best_partner as usize].counter
+            counter
         };
         if let Some((ct, cp, cc)) = candidate {
-            if ct < candidate_time {
-                candidate_time = ct;
-                best_partner = cp;
-                candidate_counter = cc;
-            }
+            let earlier = ct < candidate_time;
+            candidate_time = candidate_time.min(ct);
+            best_partner = [best_partner, cp][earlier as usize];
+            candidate_counter = [candidate_counter, cc][earlier as usize];
         }
-        let mut time = if best == NEVER { NEVER } else { t + best };
-        if candidate_time < time {
-            time = candidate_time;
-            kind = EventKind::Disk;
-            partner = best_partner;
-        }
+        let other_time = t + best;
+        let disk_first = candidate_time < other_time;
+        let time = other_time.min(candidate_time);
+        let kind = [kind, EventKind::Disk][disk_first as usize];
+        let partner = [partner, best_partner][disk_first as usize];
         Event {
             time,
             kind,
             partner,
-            partner_counter: if kind == EventKind::Disk {
-                candidate_counter
-            } else {
-                0
-            },
+            // Only read for disk events.
+            partner_counter: candidate_counter,
             candidate_time,
             candidate_partner: best_partner,
             candidate_counter,

@@ -186,8 +186,6 @@ pub struct CalendarQueue {
     next: Vec<u32>,
     /// Predecessor of each disk node and of the end marker (a disk's predecessor is a disk or a sentinel).
     previous: Vec<u32>,
-    /// Cached earliest entry of the current bucket (cleared when it is removed).
-    cached: Option<(f64, u32)>,
 }
 
 impl CalendarQueue {
@@ -219,7 +217,6 @@ impl CalendarQueue {
             times: times.to_vec(),
             next: vec![end; disks + 1 + count + 1],
             previous: vec![end; disks + 1],
-            cached: None,
         };
         for disk in 0..disks {
             queue.insert(disk as u32);
@@ -289,13 +286,6 @@ impl CalendarQueue {
             self.link(disk, o);
         } else {
             self.link(disk, (b & self.mask) as usize);
-            if b == self.current {
-                if let Some(c) = self.cached {
-                    if less((t, disk), c) {
-                        self.cached = Some((t, disk));
-                    }
-                }
-            }
         }
     }
 
@@ -305,11 +295,6 @@ impl CalendarQueue {
         let (p, n) = (self.previous[d], self.next[d]);
         self.next[p as usize] = n;
         self.previous[n as usize] = p;
-        if let Some(c) = self.cached {
-            if c.1 == disk {
-                self.cached = None;
-            }
-        }
     }
 
     /// Change the time of `disk`'s entry.
@@ -326,9 +311,6 @@ impl CalendarQueue {
         if self.times.is_empty() {
             return None;
         }
-        if let Some(c) = self.cached {
-            return Some(c);
-        }
         let end = self.end();
         let mut empty_steps = 0u64;
         loop {
@@ -339,12 +321,11 @@ impl CalendarQueue {
                 d = self.next[d as usize];
                 while d != end {
                     let e = (self.times[d as usize], d);
-                    if less(e, best) {
-                        best = e;
-                    }
+                    // A select, not a branch: which of two entries is earlier is a coin toss.
+                    let earlier = (e.0 < best.0) | ((e.0 == best.0) & (e.1 < best.1));
+                    best = if earlier { e } else { best };
                     d = self.next[d as usize];
                 }
-                self.cached = Some(best);
                 return Some(best);
             }
             self.current += 1;
