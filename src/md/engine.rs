@@ -228,6 +228,18 @@ impl Grid {
     }
 }
 
+/// [`minimum_image`] for a difference of two coordinates of the box (`|d| < 3L/2`, which holds for disks and
+/// intruders, whose coordinates stay within rounding of `[0, L)`), without the `floor` call: one shift by
+/// `-L`, `0` or `+L` chosen by comparisons (selects, no branches). The same value as [`minimum_image`] except
+/// when `d` is within rounding of `+-L/2`, where either image is as near.
+#[inline(always)]
+fn near_image(d: f64, box_side: f64) -> f64 {
+    let half = 0.5 * box_side;
+    let up = (d >= half) as u8 as f64;
+    let down = (d < -half) as u8 as f64;
+    d - box_side * up + box_side * down
+}
+
 /// An intruder as the engine sees it.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 struct Obstacle {
@@ -646,14 +658,16 @@ impl Engine {
     /// Renumber the disks in cell order (keeps the stencil in cache) and re-predict everything.
     pub fn resort_by_cell(&mut self) {
         self.synchronise();
-        let mut order: Vec<u32> = (0..self.disks.len() as u32).collect();
-        order.sort_by_key(|&i| {
-            (
-                self.disks[i as usize].cell_y,
-                self.disks[i as usize].cell_x,
-                i,
-            )
-        });
+        // Cells in row-major order, the members of a cell by index: a counting sort through the cell list
+        // (the order of a sort by `(cell_y, cell_x, i)`, without its unpredictable comparisons).
+        let mut order: Vec<u32> = Vec::with_capacity(self.disks.len());
+        let mut members: Vec<u32> = Vec::with_capacity(self.grid.capacity);
+        for c in 0..self.grid.per_side * self.grid.per_side {
+            members.clear();
+            members.extend_from_slice(self.grid.members(c));
+            members.sort_unstable();
+            order.extend_from_slice(&members);
+        }
         self.disks = order.iter().map(|&i| self.disks[i as usize]).collect();
         self.grid.clear();
         for i in 0..self.disks.len() {
@@ -716,8 +730,8 @@ impl Engine {
         let end = grid.obstacle_start[cell + 1] as usize;
         for &k in &grid.obstacles[start..end] {
             let o = &self.intruders[k as usize];
-            let dx = minimum_image(o.center[0] - x, self.box_side);
-            let dy = minimum_image(o.center[1] - y, self.box_side);
+            let dx = near_image(o.center[0] - x, self.box_side);
+            let dy = near_image(o.center[1] - y, self.box_side);
             if let Some(s) = contact_time([dx, dy], [-vx, -vy], o.contact) {
                 if s < best {
                     best = s;
@@ -923,8 +937,8 @@ impl Engine {
         let t = self.time;
         let (a, b) = (self.disks[i], self.disks[j]);
         let dr = [
-            minimum_image(b.x - a.x, self.box_side),
-            minimum_image(b.y - a.y, self.box_side),
+            near_image(b.x - a.x, self.box_side),
+            near_image(b.y - a.y, self.box_side),
         ];
         let dv = [b.vx - a.vx, b.vy - a.vy];
         let restitution = if t - a.last_collision < self.collapse_time
@@ -962,8 +976,8 @@ impl Engine {
         let d = self.disks[i];
         let o = self.intruders[k];
         let dr = [
-            minimum_image(o.center[0] - d.x, self.box_side),
-            minimum_image(o.center[1] - d.y, self.box_side),
+            near_image(o.center[0] - d.x, self.box_side),
+            near_image(o.center[1] - d.y, self.box_side),
         ];
         let restitution = if t - d.last_collision < self.collapse_time {
             if self.wall_restitution < 1.0 {
