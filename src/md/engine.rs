@@ -1007,38 +1007,21 @@ impl Engine {
         let n = self.grid.per_side;
         let l = self.box_side;
         let d = &mut self.disks[i];
-        let (mut cx, mut cy) = (d.cell_x as usize, d.cell_y as usize);
-        let old = cy * n + cx;
-        let forward = if kind == EventKind::CrossX {
-            d.vx > 0.0
-        } else {
-            d.vy > 0.0
-        };
-        if kind == EventKind::CrossX {
-            if d.vx > 0.0 {
-                cx += 1;
-                if cx == n {
-                    cx = 0;
-                    d.x -= l;
-                }
-            } else if cx == 0 {
-                cx = n - 1;
-                d.x += l;
-            } else {
-                cx -= 1;
-            }
-        } else if d.vy > 0.0 {
-            cy += 1;
-            if cy == n {
-                cy = 0;
-                d.y -= l;
-            }
-        } else if cy == 0 {
-            cy = n - 1;
-            d.y += l;
-        } else {
-            cy -= 1;
-        }
+        let old = d.cell_y as usize * n + d.cell_x as usize;
+        // Axis `a` (0 = x, 1 = y) and direction, then one step with the periodic wrap, by selects and
+        // arithmetic rather than branches (axis and direction are coin tosses).
+        let a = (kind != EventKind::CrossX) as usize;
+        let mut cell = [d.cell_x as i64, d.cell_y as i64];
+        let mut position = [d.x, d.y];
+        let forward = [d.vx, d.vy][a] > 0.0;
+        let step = cell[a] + [-1, 1][forward as usize];
+        let wrap_up = (step == n as i64) as i64;
+        let wrap_down = (step < 0) as i64;
+        cell[a] = step - wrap_up * n as i64 + wrap_down * n as i64;
+        position[a] = position[a] - l * wrap_up as f64 + l * wrap_down as f64;
+        d.x = position[0];
+        d.y = position[1];
+        let (cx, cy) = (cell[0] as usize, cell[1] as usize);
         let new = cy * n + cx;
         d.cell_x = cx as u16;
         d.cell_y = cy as u16;
