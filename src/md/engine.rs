@@ -300,10 +300,6 @@ pub struct Engine {
     next_resort: u64,
 }
 
-/// Prefetch the next event's data from this many disks on (about where disks, events, cell lists and queue
-/// outgrow a 2 MB cache).
-const PREFETCH_MIN_DISKS: usize = 16384;
-
 /// Re-sort the disks by cell every this many disk-disk collisions per disk (keeps the stencil in cache; the
 /// cost, one re-prediction of every disk, is below 1 % of the run).
 const RESORT_COLLISIONS_PER_DISK: u64 = 20;
@@ -907,24 +903,8 @@ impl Engine {
     /// Process events until `disk_collisions` reaches `target` or the time would pass `time_limit`
     /// (whichever first; the state is then at the time of the last event processed, or at `time_limit`).
     pub fn run_until(&mut self, target_disk_collisions: u64, time_limit: f64) {
-        // Two copies of the loop, so that small systems do not pay even for the test.
-        if self.disks.len() >= PREFETCH_MIN_DISKS {
-            self.run_loop::<true>(target_disk_collisions, time_limit);
-        } else {
-            self.run_loop::<false>(target_disk_collisions, time_limit);
-        }
-    }
-
-    /// The event loop of [`Engine::run_until`]; `PREFETCHING` fetches the likely next event's data ahead.
-    fn run_loop<const PREFETCHING: bool>(&mut self, target_disk_collisions: u64, time_limit: f64) {
-        let prefetching = PREFETCHING;
         while self.counters.disk_collisions < target_disk_collisions {
-            let top = if prefetching {
-                self.queue.top_hinted()
-            } else {
-                self.queue.top()
-            };
-            let (t, i) = match top {
+            let (t, i) = match self.queue.top() {
                 Some(e) => e,
                 None => return,
             };
@@ -942,23 +922,14 @@ impl Engine {
                 return;
             }
             self.time = t;
-            // The likely next event's disk and event record come from memory while this one is processed
-            // (large systems only: in cache the hints are pure overhead).
-            let next = if prefetching {
-                // Always a disk index (a stale hint at worst).
-                let next = self.queue.runner_up();
-                prefetch(&self.disks[next]);
-                prefetch(&self.events[next]);
-                next
-            } else {
-                0
-            };
+            // The likely next event's disk and event record come from memory while this one is processed.
+            let next = self.queue.runner_up();
+            prefetch(&self.disks[next]);
+            prefetch(&self.events[next]);
             self.process(i as usize);
             // By now that disk has arrived: fetch its stencil's member rows while the queue finds the next
             // event.
-            if prefetching {
-                self.prefetch_stencil(next);
-            }
+            self.prefetch_stencil(next);
             if self.counters.disk_collisions >= self.next_resort {
                 self.next_resort += RESORT_COLLISIONS_PER_DISK * self.disks.len() as u64 / 2;
                 self.resort_by_cell();
