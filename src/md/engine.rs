@@ -861,23 +861,6 @@ impl Engine {
         }
     }
 
-    /// Prefetch the member lists of the three stencil rows of disk `i` (interior cells only; a hint).
-    #[inline(always)]
-    fn prefetch_stencil(&self, i: usize) {
-        let grid = &self.grid;
-        let n = grid.per_side;
-        let d = &self.disks[i];
-        let (cx, cy) = (d.cell_x as usize, d.cell_y as usize);
-        if cx >= 1 && cx + 1 < n && cy >= 1 && cy + 1 < n {
-            let stride = grid.capacity + 1;
-            for row in [cy - 1, cy, cy + 1] {
-                let first = (row * n + cx - 1) * stride;
-                prefetch(&grid.members[first]);
-                prefetch(&grid.members[first + 3 * stride - 1]);
-            }
-        }
-    }
-
     #[inline(always)]
     fn repredict(&mut self, i: usize) {
         let e = self.predict(i);
@@ -927,9 +910,6 @@ impl Engine {
             prefetch(&self.disks[next]);
             prefetch(&self.events[next]);
             self.process(i as usize);
-            // By now that disk has arrived: fetch its stencil's member rows while the queue finds the next
-            // event.
-            self.prefetch_stencil(next);
             if self.counters.disk_collisions >= self.next_resort {
                 self.next_resort += RESORT_COLLISIONS_PER_DISK * self.disks.len() as u64 / 2;
                 self.resort_by_cell();

@@ -332,10 +332,7 @@ impl CalendarQueue {
             if d != end {
                 let mut best = (self.times[d as usize], d);
                 // The runner-up starts as the first entry of the next bucket (or the end marker).
-                let mut second = (
-                    f64::MAX,
-                    self.next[self.sentinel((index + 1) & self.mask as usize)],
-                );
+                let mut second = (f64::MAX, self.next[self.sentinel((index + 1) & self.mask as usize)]);
                 d = self.next[d as usize];
                 while d != end {
                     let e = (self.times[d as usize], d);
