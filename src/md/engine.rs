@@ -14,9 +14,7 @@
 
 use super::collision;
 use super::initial;
-use super::prediction::{
-    contact_time, contact_time_branchless, contact_time_two, prefetch, slab_exit_times,
-};
+use super::prediction::{contact_time, contact_time_branchless, contact_time_two, slab_exit_times};
 use super::scheduler::{QueueKind, Scheduler};
 use super::{KickSchedule, MdSettings};
 use crate::error::{Error, Result};
@@ -905,10 +903,6 @@ impl Engine {
                 return;
             }
             self.time = t;
-            // The likely next event's disk and event record come from memory while this one is processed.
-            let next = self.queue.runner_up();
-            prefetch(&self.disks[next]);
-            prefetch(&self.events[next]);
             self.process(i as usize);
             if self.counters.disk_collisions >= self.next_resort {
                 self.next_resort += RESORT_COLLISIONS_PER_DISK * self.disks.len() as u64 / 2;

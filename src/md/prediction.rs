@@ -68,15 +68,6 @@ pub fn contact_time_two(
     }
 }
 
-/// Hint the processor to fetch the cache line holding `value` into the cache (no effect on any result).
-#[inline(always)]
-pub fn prefetch<T>(value: &T) {
-    #[cfg(target_arch = "x86_64")]
-    simd::prefetch(value);
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = value;
-}
-
 /// The SSE2 version of [`contact_time_two`]: the crate's only `unsafe`, which the call of a
 /// `#[target_feature]` function needs even for a feature of the x86-64 baseline.
 #[cfg(target_arch = "x86_64")]
@@ -95,13 +86,6 @@ mod simd {
         // SAFETY: SSE2 is part of the x86-64 baseline (every x86-64 CPU has it, and the target enables it),
         // and the function only does arithmetic on values passed in registers.
         unsafe { sse2(rx, ry, wx, wy, contact) }
-    }
-
-    /// Hint the processor to fetch the cache line holding `value` (no effect on results).
-    #[inline(always)]
-    pub fn prefetch<T>(value: &T) {
-        // SAFETY: a prefetch never faults and reads nothing into the program; SSE is x86-64 baseline.
-        unsafe { _mm_prefetch::<_MM_HINT_T0>(value as *const T as *const i8) }
     }
 
     #[inline(always)]

@@ -63,14 +63,6 @@ impl EventQueue {
         self.heap[self.position[disk] as usize].0
     }
 
-    /// The root's earlier child (the root if it has none): the second entry, for prefetching.
-    #[inline(always)]
-    pub fn runner_up(&self) -> usize {
-        let pick = |slot: usize| self.heap.get(slot).copied().unwrap_or((f64::MAX, 0));
-        let (a, b) = (pick(1), pick(2));
-        (if less(b, a) { b } else { a }).1 as usize
-    }
-
     /// Change the time of `disk`'s entry and restore the heap order.
     #[inline]
     pub fn update(&mut self, disk: usize, time: f64) {
@@ -194,10 +186,6 @@ pub struct CalendarQueue {
     next: Vec<u32>,
     /// Predecessor of each disk node and of the end marker (a disk's predecessor is a disk or a sentinel).
     previous: Vec<u32>,
-    /// The runner-up found by the last [`CalendarQueue::top`] (the second entry of the current bucket, or the
-    /// first of the next one): a guess at the event after the next, for prefetching only.
-    #[serde(skip)]
-    runner_up: u32,
 }
 
 impl CalendarQueue {
@@ -229,7 +217,6 @@ impl CalendarQueue {
             times: times.to_vec(),
             next: vec![end; disks + 1 + count + 1],
             previous: vec![end; disks + 1],
-            runner_up: 0,
         };
         for disk in 0..disks {
             queue.insert(disk as u32);
@@ -331,25 +318,14 @@ impl CalendarQueue {
             let mut d = self.next[self.sentinel(index)];
             if d != end {
                 let mut best = (self.times[d as usize], d);
-                // The runner-up starts as the first entry of the next bucket (or the end marker).
-                let mut second = (f64::MAX, self.next[self.sentinel((index + 1) & self.mask as usize)]);
                 d = self.next[d as usize];
                 while d != end {
                     let e = (self.times[d as usize], d);
-                    // Selects, not branches: which of two entries is earlier is a coin toss.
+                    // A select, not a branch: which of two entries is earlier is a coin toss.
                     let earlier = (e.0 < best.0) | ((e.0 == best.0) & (e.1 < best.1));
-                    let before_second = e.0 < second.0;
-                    second = if earlier {
-                        best
-                    } else if before_second {
-                        e
-                    } else {
-                        second
-                    };
                     best = if earlier { e } else { best };
                     d = self.next[d as usize];
                 }
-                self.runner_up = second.1.min(end - 1);
                 return Some(best);
             }
             self.current += 1;
@@ -493,15 +469,6 @@ impl Scheduler {
         match self {
             Scheduler::Heap(q) => q.top(),
             Scheduler::Calendar(q) => q.top(),
-        }
-    }
-    /// A guess at the entry after the one [`Scheduler::top`] returned last (a valid disk index, for
-    /// prefetching; the heap gives its root's earlier child).
-    #[inline(always)]
-    pub fn runner_up(&self) -> usize {
-        match self {
-            Scheduler::Heap(q) => q.runner_up(),
-            Scheduler::Calendar(q) => q.runner_up as usize,
         }
     }
     /// Move `disk`'s entry to `time`.
