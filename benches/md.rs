@@ -32,5 +32,28 @@ fn engine(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, engine);
+/// A full re-prediction (what every global kick and every re-sort costs): stream all disks, re-sort them
+/// by cell, evaluate every stencil pair once, rebuild the queue.
+fn full_reprediction(c: &mut Criterion) {
+    let mut group = c.benchmark_group("md_full_reprediction");
+    group.sample_size(20);
+    for phi in [0.24, 0.66] {
+        let point = StatePoint::new(phi, 0.8).unwrap();
+        let geometry = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
+        let settings = MdSettings {
+            samples: 0,
+            ..MdSettings::default()
+        };
+        let mut sim = Simulation::new(&point, &geometry, &settings, 7).unwrap();
+        let n = sim.engine().disk_count() as u64;
+        sim.engine_mut().run_until(20 * n / 2, f64::MAX);
+        group.throughput(Throughput::Elements(n));
+        group.bench_function(format!("phi_{phi}"), |b| {
+            b.iter(|| sim.engine_mut().resort_by_cell())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, engine, full_reprediction);
 criterion_main!(benches);

@@ -240,6 +240,127 @@ fn near_image(d: f64, box_side: f64) -> f64 {
     d - box_side * up + box_side * down
 }
 
+/// Scratch space of [`Engine::rebuild_events`]: the disks copied cell by cell (row-major), the stencil pairs
+/// to test, and the earliest collision found so far for each copy. Kept between rebuilds for its allocations.
+#[derive(Debug, Clone, Default)]
+struct RebuildBuffer {
+    /// `start[c]..start[c + 1]`: the copies of the members of cell `c`.
+    start: Vec<u32>,
+    /// Disk index of each copy.
+    id: Vec<u32>,
+    /// Cell of each copy.
+    cell: Vec<u32>,
+    /// Whether that cell is at the edge (its forward stencil wraps around the box).
+    edge: Vec<bool>,
+    /// Position and velocity of each copy, `[x, y, vx, vy]`, plus one padding copy at rest at the origin.
+    state: Vec<[f64; 4]>,
+    /// Counter of each copy's disk.
+    counter: Vec<u32>,
+    /// Earliest contact found for each copy: relative time ([`NEVER`] if none) and partner copy
+    /// ([`NO_PARTNER`] if none); one more for the padding copy.
+    best: Vec<(f64, u32)>,
+    /// Pairs of copies to test, filled ahead in fixed-length strides.
+    pairs: Vec<[u32; 2]>,
+    /// Contact time of each listed pair.
+    contact_times: Vec<f64>,
+    /// The new event time of every disk, in disk order (input of the queue rebuild).
+    times: Vec<f64>,
+}
+
+/// Longest run of partners listed at once by [`Engine::rebuild_events`] for the rest of a disk's own cell
+/// and the next cell of its row (at most 3 + 4 disks in cells narrower than `2 sqrt(2) r`).
+const RUN_SAME_ROW: usize = 8;
+/// Longest run listed at once for the three cells above (at most 3 x 4 disks).
+const RUN_ABOVE: usize = 12;
+
+impl RebuildBuffer {
+    /// Copy the (synchronised) disks in cell order.
+    fn fill(&mut self, grid: &Grid, disks: &[Disk]) {
+        let n = grid.per_side;
+        let count = disks.len();
+        self.start.clear();
+        self.id.clear();
+        self.cell.clear();
+        self.edge.clear();
+        self.state.clear();
+        self.counter.clear();
+        self.start.reserve(n * n + 1);
+        for cy in 0..n {
+            for cx in 0..n {
+                let c = cy * n + cx;
+                let edge = cx == 0 || cx + 1 == n || cy + 1 == n;
+                self.start.push(self.id.len() as u32);
+                for &i in grid.members(c) {
+                    let d = &disks[i as usize];
+                    self.id.push(i);
+                    self.cell.push(c as u32);
+                    self.edge.push(edge);
+                    self.state.push([d.x, d.y, d.vx, d.vy]);
+                    self.counter.push(d.counter);
+                }
+            }
+        }
+        self.start.push(self.id.len() as u32);
+        debug_assert_eq!(self.id.len(), count);
+        self.state.push([0.0; 4]);
+        self.best.clear();
+        self.best.resize(count + 1, (NEVER, NO_PARTNER));
+    }
+
+    /// Test copy `p` against the copies `a..b` (shifted by `(sx, sy)`) directly, keeping the earliest contact
+    /// of `p` and of each partner (ties keep the earlier find).
+    fn test_run(&mut self, p: usize, a: usize, b: usize, sx: f64, sy: f64, contact: f64) {
+        let [x, y, vx, vy] = self.state[p];
+        let (x, y) = (x - sx, y - sy);
+        for q in a..b {
+            let [qx, qy, qvx, qvy] = self.state[q];
+            let s = contact_time_branchless([qx - x, qy - y], [qvx - vx, qvy - vy], contact);
+            if s < self.best[p].0 {
+                self.best[p] = (s, q as u32);
+            }
+            if s < self.best[q].0 {
+                self.best[q] = (s, p as u32);
+            }
+        }
+    }
+
+    /// Test the listed pairs `0..m` (unshifted): first all contact times, two at a time in one long loop
+    /// (the square roots and divisions of successive pairs overlap), then the earliest per copy in list
+    /// order. A padding pair of the padding copy with itself, never in contact, evens the count.
+    fn test_pairs(&mut self, m: usize, contact: f64) {
+        let pad = self.id.len() as u32;
+        self.pairs[m] = [pad, pad];
+        if self.contact_times.len() < m + 2 {
+            self.contact_times.resize(m + 2, NEVER);
+        }
+        let state = &self.state;
+        for (two, out) in self.pairs[..m + 1]
+            .chunks_exact(2)
+            .zip(self.contact_times.chunks_exact_mut(2))
+        {
+            let ([p0, q0], [p1, q1]) = (two[0], two[1]);
+            let (a0, b0) = (state[p0 as usize], state[q0 as usize]);
+            let (a1, b1) = (state[p1 as usize], state[q1 as usize]);
+            let s = contact_time_two(
+                [b0[0] - a0[0], b1[0] - a1[0]],
+                [b0[1] - a0[1], b1[1] - a1[1]],
+                [b0[2] - a0[2], b1[2] - a1[2]],
+                [b0[3] - a0[3], b1[3] - a1[3]],
+                contact,
+            );
+            out.copy_from_slice(&s);
+        }
+        let best = &mut self.best;
+        for (&[p, q], &s) in self.pairs[..m].iter().zip(&self.contact_times) {
+            let (p, q) = (p as usize, q as usize);
+            let better = s < best[p].0;
+            best[p] = if better { (s, q as u32) } else { best[p] };
+            let better = s < best[q].0;
+            best[q] = if better { (s, p as u32) } else { best[q] };
+        }
+    }
+}
+
 /// An intruder as the engine sees it.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 struct Obstacle {
@@ -296,6 +417,12 @@ pub struct Engine {
     virial: f64,
     /// Disk-disk collision count at which the disks are next re-sorted by cell.
     next_resort: u64,
+    /// Scratch space of the full re-prediction (not part of the state).
+    #[serde(skip)]
+    rebuild_buffer: RebuildBuffer,
+    /// Scratch space of the global kick (not part of the state).
+    #[serde(skip)]
+    kick_buffer: Vec<[f64; 2]>,
 }
 
 /// Re-sort the disks by cell every this many disk-disk collisions per disk (keeps the stencil in cache; the
@@ -407,6 +534,8 @@ impl Engine {
             counters: EngineCounters::default(),
             virial: 0.0,
             next_resort: 0,
+            rebuild_buffer: RebuildBuffer::default(),
+            kick_buffer: Vec::new(),
         };
         engine.next_resort = RESORT_COLLISIONS_PER_DISK * engine.disks.len() as u64 / 2;
         engine.rebuild_cells();
@@ -565,39 +694,51 @@ impl Engine {
 
     /// Re-predict every disk and rebuild the queue (after a global change of velocities).
     ///
-    /// All disks are first streamed to the current time; every pair of the stencil is then evaluated once
-    /// (same cell, and the four forward neighbour cells), which halves the cost of a full re-prediction.
+    /// All disks are first streamed to the current time and copied, cell by cell in row-major order, into a
+    /// scratch buffer. Every pair of the stencil is then evaluated once (same cell, and the four forward
+    /// neighbour cells), which halves the cost of a full re-prediction. Away from the periodic edges the
+    /// forward partners of a copy are two contiguous runs of the buffer (the rest of its own cell and the
+    /// next cell of the row; the three cells above), listed by fixed-length writes and tested in one long
+    /// loop; at the edges they are tested directly with the periodic shifts.
     fn rebuild_events(&mut self) {
         self.synchronise();
         let count = self.disks.len();
-        let mut events: Vec<Event> = (0..count)
-            .map(|i| self.predict_scan::<0, 0>(i, [], [], None))
-            .collect();
-        let mut best: Vec<(f64, u32)> = vec![(NEVER, NO_PARTNER); count];
         let n = self.grid.per_side;
+        let mut soa = std::mem::take(&mut self.rebuild_buffer);
+        soa.fill(&self.grid, &self.disks);
         let l = self.box_side;
         let contact = self.contact;
-        let disks = &self.disks;
-        let mut test = |i: u32, j: u32, sx: f64, sy: f64| {
-            let (a, b) = (&disks[i as usize], &disks[j as usize]);
-            let dr = [b.x + sx - a.x, b.y + sy - a.y];
-            let dv = [b.vx - a.vx, b.vy - a.vy];
-            let t = contact_time_branchless(dr, dv, contact);
-            if t < best[i as usize].0 {
-                best[i as usize] = (t, j);
-            }
-            if t < best[j as usize].0 {
-                best[j as usize] = (t, i);
-            }
-        };
-        for cy in 0..n {
-            for cx in 0..n {
-                let own = self.grid.members(cy * n + cx);
-                for (a, &i) in own.iter().enumerate() {
-                    for &j in &own[a + 1..] {
-                        test(i, j, 0.0, 0.0);
+        // Room for about six forward pairs per disk (3.8 at phi = 0.66) and the strides written ahead of the
+        // pair count; a copy past it is tested directly.
+        let room = 6 * count + RUN_SAME_ROW + RUN_ABOVE + 2;
+        if soa.pairs.len() < room {
+            soa.pairs.resize(room, [0, 0]);
+        }
+        let mut m = 0usize;
+        for p in 0..count {
+            let c = soa.cell[p] as usize;
+            if !soa.edge[p] {
+                let own_end = soa.start[c + 2] as usize;
+                let (b0, b1) = (soa.start[c + n - 1] as usize, soa.start[c + n + 2] as usize);
+                let (la, lb) = (own_end - p - 1, b1 - b0);
+                if la <= RUN_SAME_ROW && lb <= RUN_ABOVE && m + RUN_SAME_ROW + RUN_ABOVE + 2 <= room
+                {
+                    let p32 = p as u32;
+                    for (k, pair) in soa.pairs[m..m + RUN_SAME_ROW].iter_mut().enumerate() {
+                        *pair = [p32, p32 + 1 + k as u32];
                     }
+                    m += la;
+                    for (k, pair) in soa.pairs[m..m + RUN_ABOVE].iter_mut().enumerate() {
+                        *pair = [p32, (b0 + k) as u32];
+                    }
+                    m += lb;
+                } else {
+                    soa.test_run(p, p + 1, own_end, 0.0, 0.0, contact);
+                    soa.test_run(p, b0, b1, 0.0, 0.0, contact);
                 }
+            } else {
+                let (cx, cy) = (c % n, c / n);
+                soa.test_run(p, p + 1, soa.start[c + 1] as usize, 0.0, 0.0, contact);
                 for (ox, oy) in [(1i64, 0i64), (1, 1), (0, 1), (-1, 1)] {
                     let (mut nx, mut ny) = (cx as i64 + ox, cy as i64 + oy);
                     let (mut sx, mut sy) = (0.0, 0.0);
@@ -612,36 +753,43 @@ impl Engine {
                         ny -= n as i64;
                         sy = l;
                     }
-                    let other = self.grid.members(ny as usize * n + nx as usize);
-                    for &i in own {
-                        for &j in other {
-                            test(i, j, sx, sy);
-                        }
-                    }
+                    let other = ny as usize * n + nx as usize;
+                    let (o0, o1) = (soa.start[other] as usize, soa.start[other + 1] as usize);
+                    soa.test_run(p, o0, o1, sx, sy, contact);
                 }
             }
         }
+        soa.test_pairs(m, contact);
         let t = self.time;
-        for (i, e) in events.iter_mut().enumerate() {
-            let (dt, partner) = best[i];
-            if partner == NO_PARTNER {
-                continue;
-            }
-            let candidate_time = t + dt;
-            let counter = self.disks[partner as usize].counter;
-            e.candidate_time = candidate_time;
-            e.candidate_partner = partner;
-            e.candidate_counter = counter;
-            if candidate_time < e.time {
-                e.time = candidate_time;
-                e.kind = EventKind::Disk;
-                e.partner = partner;
-                e.partner_counter = counter;
-            }
+        let mut events = std::mem::take(&mut self.events);
+        events.resize(
+            count,
+            Event {
+                time: NEVER,
+                kind: EventKind::Idle,
+                partner: NO_PARTNER,
+                partner_counter: 0,
+                candidate_time: NEVER,
+                candidate_partner: NO_PARTNER,
+                candidate_counter: 0,
+            },
+        );
+        for q in 0..count {
+            let i = soa.id[q] as usize;
+            let (dt, copy) = soa.best[q];
+            let candidate = if copy == NO_PARTNER {
+                None
+            } else {
+                let copy = copy as usize;
+                Some((t + dt, soa.id[copy], soa.counter[copy]))
+            };
+            events[i] = self.predict_scan::<0, 0>(i, [], [], candidate);
         }
+        soa.times.clear();
+        soa.times.extend(events.iter().map(|e| e.time));
+        self.queue.rebuild(self.queue_kind, &soa.times, self.time);
         self.events = events;
-        let times: Vec<f64> = self.events.iter().map(|e| e.time).collect();
-        self.queue = Scheduler::build(self.queue_kind, &times, self.time);
+        self.rebuild_buffer = soa;
     }
 
     /// Stream every disk to the current time (no change of trajectories, so events stay valid).
@@ -1090,15 +1238,19 @@ impl Engine {
         let n = self.disks.len();
         let dt = 1.0 / self.kick_rate;
         let sd = self.driving_strength * dt.sqrt() * (n as f64 / (n as f64 - 1.0)).sqrt();
-        let mut deltas = Vec::with_capacity(n);
+        // The generator in a local (kept in registers), the increments in a kept buffer.
+        let mut rng = self.rng.clone();
+        let mut deltas = std::mem::take(&mut self.kick_buffer);
+        deltas.clear();
         let mut mean = [0.0; 2];
         for _ in 0..n {
-            let a: f64 = self.rng.sample(StandardNormal);
-            let b: f64 = self.rng.sample(StandardNormal);
+            let a: f64 = rng.sample(StandardNormal);
+            let b: f64 = rng.sample(StandardNormal);
             mean[0] += sd * a;
             mean[1] += sd * b;
             deltas.push([sd * a, sd * b]);
         }
+        self.rng = rng;
         mean[0] /= n as f64;
         mean[1] /= n as f64;
         for (d, delta) in self.disks.iter_mut().zip(&deltas) {
@@ -1106,6 +1258,7 @@ impl Engine {
             d.vy += delta[1] - mean[1];
             d.counter = d.counter.wrapping_add(1);
         }
+        self.kick_buffer = deltas;
         self.counters.kicks += n as u64;
         self.next_global_kick += dt;
         self.rebuild_events();
@@ -1209,5 +1362,65 @@ impl Engine {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The full re-prediction (pairs evaluated once, from the cell-ordered copy) gives every disk the event a
+    /// one-disk prediction over its full stencil gives, in small and wrapped-around boxes and at both
+    /// densities.
+    #[test]
+    fn full_reprediction_matches_one_disk_predictions() {
+        // Wider cells hold more disks than the listed runs take (the direct fallback); 7 cells per side.
+        for (phi, box_side, cell_width) in [
+            (0.24, 60.0, 2.0),
+            (0.66, 60.0, 2.0),
+            (0.66, 31.0, 2.0),
+            (0.5, 200.0, 2.0),
+            (0.7, 28.0, 4.0),
+        ] {
+            let point = StatePoint::new(phi, 0.8).unwrap();
+            let geometry = Configuration::reference_pair(box_side, 5.0, 15.0).unwrap();
+            let settings = MdSettings {
+                samples: 0,
+                cell_width,
+                ..MdSettings::default()
+            };
+            let mut engine = Engine::new(&point, &geometry, &settings, 5).unwrap();
+            let n = engine.disk_count() as u64;
+            engine.run_until(5 * n, f64::MAX);
+            for round in 0..3 {
+                if round == 1 {
+                    engine.resort_by_cell();
+                } else {
+                    engine.rebuild_events();
+                }
+                let mut disk_events = 0;
+                for i in 0..engine.disk_count() {
+                    let (full, one) = (engine.events[i], engine.predict(i));
+                    let tolerance = 1e-9 * (1.0 + one.time.abs());
+                    assert!(
+                        (full.time - one.time).abs() <= tolerance,
+                        "phi {phi}, L {box_side}, disk {i}: {full:?} vs {one:?}"
+                    );
+                    assert!(
+                        (full.candidate_time - one.candidate_time).abs() <= tolerance,
+                        "phi {phi}, L {box_side}, disk {i}: {full:?} vs {one:?}"
+                    );
+                    if one.kind == EventKind::Disk {
+                        disk_events += 1;
+                        assert_eq!(full.kind, EventKind::Disk, "disk {i}");
+                        assert_eq!(full.partner, one.partner, "disk {i}");
+                        assert_eq!(full.partner_counter, one.partner_counter, "disk {i}");
+                    }
+                }
+                assert!(disk_events > engine.disk_count() / 10, "{disk_events}");
+                engine.validate_state().unwrap();
+                engine.run_until(engine.counters().disk_collisions + n, f64::MAX);
+            }
+        }
     }
 }

@@ -191,17 +191,26 @@ pub struct CalendarQueue {
 impl CalendarQueue {
     /// Build from the event time of every disk, at current time `now`.
     pub fn build(times: &[f64], now: f64) -> Self {
+        let mut queue = CalendarQueue::default();
+        queue.rebuild(times, now);
+        queue
+    }
+
+    /// Rebuild in place from the event time of every disk, at current time `now` (the same queue as
+    /// [`CalendarQueue::build`], keeping the allocations).
+    pub fn rebuild(&mut self, times: &[f64], now: f64) {
         let n = times.len().max(1);
-        let finite: Vec<f64> = times
-            .iter()
-            .copied()
-            .filter(|&t| t < f64::MAX / 2.0)
-            .map(|t| t - now)
-            .collect();
-        let mean = if finite.is_empty() {
+        let (mut sum, mut finite) = (0.0, 0usize);
+        for &t in times {
+            if t < f64::MAX / 2.0 {
+                sum += t - now;
+                finite += 1;
+            }
+        }
+        let mean = if finite == 0 {
             1.0
         } else {
-            (finite.iter().sum::<f64>() / finite.len() as f64).max(1e-12)
+            (sum / finite as f64).max(1e-12)
         };
         // About two entries per bucket; a window of 8 N buckets (16 mean event delays).
         let width = 2.0 * mean / n as f64;
@@ -209,19 +218,19 @@ impl CalendarQueue {
         let disks = times.len();
         let end = disks as u32;
         let inverse_width = 1.0 / width;
-        let mut queue = CalendarQueue {
-            width,
-            inverse_width,
-            mask: count as u64 - 1,
-            current: (now * inverse_width).floor().max(0.0) as u64,
-            times: times.to_vec(),
-            next: vec![end; disks + 1 + count + 1],
-            previous: vec![end; disks + 1],
-        };
+        self.width = width;
+        self.inverse_width = inverse_width;
+        self.mask = count as u64 - 1;
+        self.current = (now * inverse_width).floor().max(0.0) as u64;
+        self.times.clear();
+        self.times.extend_from_slice(times);
+        self.next.clear();
+        self.next.resize(disks + 1 + count + 1, end);
+        self.previous.clear();
+        self.previous.resize(disks + 1, end);
         for disk in 0..disks {
-            queue.insert(disk as u32);
+            self.insert(disk as u32);
         }
-        queue
     }
 
     /// Number of disks.
@@ -461,6 +470,14 @@ impl Scheduler {
         match kind {
             QueueKind::Heap => Scheduler::Heap(EventQueue::build(times)),
             QueueKind::Calendar => Scheduler::Calendar(CalendarQueue::build(times, now)),
+        }
+    }
+
+    /// Rebuild as [`Scheduler::build`], in place when the kind is unchanged (keeps the allocations).
+    pub fn rebuild(&mut self, kind: QueueKind, times: &[f64], now: f64) {
+        match (kind, &mut *self) {
+            (QueueKind::Calendar, Scheduler::Calendar(q)) => q.rebuild(times, now),
+            _ => *self = Scheduler::build(kind, times, now),
         }
     }
     /// The earliest entry.
