@@ -6,19 +6,25 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use grancasimir::md::{MdSettings, Simulation};
 use grancasimir::{Configuration, StatePoint};
 
+/// The reference system at `phi` (seed 7) after 20 collisions per disk, and its number of disks.
+fn warmed_reference(phi: f64) -> (Simulation, u64) {
+    let point = StatePoint::new(phi, 0.8).unwrap();
+    let geometry = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
+    let settings = MdSettings {
+        samples: 0,
+        ..MdSettings::default()
+    };
+    let mut sim = Simulation::new(&point, &geometry, &settings, 7).unwrap();
+    let n = sim.engine().disk_count() as u64;
+    sim.engine_mut().run_until(20 * n / 2, f64::MAX);
+    (sim, n)
+}
+
 fn engine(c: &mut Criterion) {
     let mut group = c.benchmark_group("md_reference");
     group.sample_size(10);
     for phi in [0.24, 0.66] {
-        let point = StatePoint::new(phi, 0.8).unwrap();
-        let geometry = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
-        let settings = MdSettings {
-            samples: 0,
-            ..MdSettings::default()
-        };
-        let mut sim = Simulation::new(&point, &geometry, &settings, 7).unwrap();
-        let n = sim.engine().disk_count() as u64;
-        sim.engine_mut().run_until(20 * n / 2, f64::MAX);
+        let (mut sim, n) = warmed_reference(phi);
         sim.engine_mut().resort_by_cell();
         let batch = 10 * n / 2;
         group.throughput(Throughput::Elements(batch));
@@ -38,15 +44,7 @@ fn full_reprediction(c: &mut Criterion) {
     let mut group = c.benchmark_group("md_full_reprediction");
     group.sample_size(20);
     for phi in [0.24, 0.66] {
-        let point = StatePoint::new(phi, 0.8).unwrap();
-        let geometry = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
-        let settings = MdSettings {
-            samples: 0,
-            ..MdSettings::default()
-        };
-        let mut sim = Simulation::new(&point, &geometry, &settings, 7).unwrap();
-        let n = sim.engine().disk_count() as u64;
-        sim.engine_mut().run_until(20 * n / 2, f64::MAX);
+        let (mut sim, n) = warmed_reference(phi);
         group.throughput(Throughput::Elements(n));
         group.bench_function(format!("phi_{phi}"), |b| {
             b.iter(|| sim.engine_mut().resort_by_cell())
