@@ -315,12 +315,7 @@ impl RebuildBuffer {
         for q in a..b {
             let [qx, qy, qvx, qvy] = self.state[q];
             let s = contact_time_branchless([qx - x, qy - y], [qvx - vx, qvy - vy], contact);
-            if s < self.best[p].0 {
-                self.best[p] = (s, q as u32);
-            }
-            if s < self.best[q].0 {
-                self.best[q] = (s, p as u32);
-            }
+            offer(&mut self.best, p, q, s);
         }
     }
 
@@ -350,15 +345,20 @@ impl RebuildBuffer {
             );
             out.copy_from_slice(&s);
         }
-        let best = &mut self.best;
         for (&[p, q], &s) in self.pairs[..m].iter().zip(&self.contact_times) {
-            let (p, q) = (p as usize, q as usize);
-            let better = s < best[p].0;
-            best[p] = if better { (s, q as u32) } else { best[p] };
-            let better = s < best[q].0;
-            best[q] = if better { (s, p as u32) } else { best[q] };
+            offer(&mut self.best, p as usize, q as usize, s);
         }
     }
+}
+
+/// Record contact time `s` of copies `p` and `q` as the earliest of each where it is strictly earlier than
+/// what they hold (selects, not branches: whether a pair is the earliest is a coin toss).
+#[inline(always)]
+fn offer(best: &mut [(f64, u32)], p: usize, q: usize, s: f64) {
+    let better = s < best[p].0;
+    best[p] = if better { (s, q as u32) } else { best[p] };
+    let better = s < best[q].0;
+    best[q] = if better { (s, p as u32) } else { best[q] };
 }
 
 /// An intruder as the engine sees it.
