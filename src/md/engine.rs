@@ -278,31 +278,36 @@ impl RebuildBuffer {
     fn fill(&mut self, grid: &Grid, disks: &[Disk]) {
         let n = grid.per_side;
         let count = disks.len();
-        self.start.clear();
-        self.id.clear();
-        self.cell.clear();
-        self.edge.clear();
-        self.state.clear();
-        self.counter.clear();
-        self.start.reserve(n * n + 1);
+        self.start.resize(n * n + 1, 0);
+        // Written by index into sized slices (pushes keep reloading and storing the lengths).
+        self.id.resize(count, 0);
+        self.cell.resize(count, 0);
+        self.edge.resize(count, false);
+        self.state.resize(count + 1, [0.0; 4]);
+        self.counter.resize(count, 0);
+        let (id, cell, edge) = (&mut self.id[..], &mut self.cell[..], &mut self.edge[..]);
+        let (state, counter) = (&mut self.state[..count], &mut self.counter[..]);
+        let start = &mut self.start[..];
+        let mut k = 0usize;
         for cy in 0..n {
             for cx in 0..n {
                 let c = cy * n + cx;
-                let edge = cx == 0 || cx + 1 == n || cy + 1 == n;
-                self.start.push(self.id.len() as u32);
+                let at_edge = cx == 0 || cx + 1 == n || cy + 1 == n;
+                start[c] = k as u32;
                 for &i in grid.members(c) {
                     let d = &disks[i as usize];
-                    self.id.push(i);
-                    self.cell.push(c as u32);
-                    self.edge.push(edge);
-                    self.state.push([d.x, d.y, d.vx, d.vy]);
-                    self.counter.push(d.counter);
+                    id[k] = i;
+                    cell[k] = c as u32;
+                    edge[k] = at_edge;
+                    state[k] = [d.x, d.y, d.vx, d.vy];
+                    counter[k] = d.counter;
+                    k += 1;
                 }
             }
         }
-        self.start.push(self.id.len() as u32);
-        debug_assert_eq!(self.id.len(), count);
-        self.state.push([0.0; 4]);
+        start[n * n] = k as u32;
+        debug_assert_eq!(k, count);
+        self.state[count] = [0.0; 4];
         self.best.clear();
         self.best.resize(count + 1, (NEVER, NO_PARTNER));
     }
