@@ -480,6 +480,7 @@ impl Scheduler {
             _ => *self = Scheduler::build(kind, times, now),
         }
     }
+
     /// The earliest entry.
     #[inline(always)]
     pub fn top(&mut self) -> Option<(f64, u32)> {
