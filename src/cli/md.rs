@@ -14,7 +14,7 @@
 use crate::cli::print_warnings;
 use crate::geometry::Configuration;
 use crate::io::config::{ConfigFile, StateOverrides};
-use crate::md::{KickSchedule, MdSettings, Results, Simulation};
+use crate::md::{IntervalRecord, KickSchedule, MdSettings, Results, Simulation};
 use crate::state_point::{Driving, StatePoint};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -105,46 +105,6 @@ fn replica_dir(out: &Path, replicas: usize, k: usize) -> PathBuf {
     } else {
         out.join(format!("replica-{k}"))
     }
-}
-
-fn csv_header(names: &[String]) -> String {
-    let mut cols = vec![
-        "interval".to_string(),
-        "start_time".into(),
-        "duration".into(),
-        "collisions".into(),
-    ];
-    for n in names {
-        cols.push(format!("F_x_{n}"));
-        cols.push(format!("F_y_{n}"));
-    }
-    cols.extend([
-        "T_s_over_T_0".into(),
-        "collision_frequency".into(),
-        "pressure".into(),
-        "guard_firings".into(),
-    ]);
-    cols.join(",")
-}
-
-fn csv_row(r: &crate::md::IntervalRecord) -> String {
-    let mut cells = vec![
-        r.index.to_string(),
-        format!("{}", r.start_time),
-        format!("{}", r.duration),
-        r.collisions.to_string(),
-    ];
-    for f in &r.force {
-        cells.push(format!("{}", f[0]));
-        cells.push(format!("{}", f[1]));
-    }
-    cells.extend([
-        format!("{}", r.temperature),
-        format!("{}", r.collision_frequency),
-        format!("{}", r.pressure),
-        r.guard_firings.to_string(),
-    ]);
-    cells.join(",")
 }
 
 /// Run `grancasimir md`.
@@ -338,9 +298,9 @@ fn run_replica(
         sim.engine().disk_count(),
         description.settings.tau
     )?;
-    writeln!(csv, "{}", csv_header(sim.intruder_names()))?;
+    writeln!(csv, "{}", IntervalRecord::csv_header(sim.intruder_names()))?;
     for r in sim.records() {
-        writeln!(csv, "{}", csv_row(r))?;
+        writeln!(csv, "{}", r.csv_row())?;
     }
     csv.flush()?;
     bar.inc(sim.records().len() as u64);
@@ -351,7 +311,7 @@ fn run_replica(
     sim.warm_up();
     while sim.records().len() < description.settings.intervals {
         let record = sim.run_interval().clone();
-        writeln!(csv, "{}", csv_row(&record))?;
+        writeln!(csv, "{}", record.csv_row())?;
         csv.flush()?;
         bar.inc(1);
         if last_checkpoint.elapsed() >= period {

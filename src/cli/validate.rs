@@ -3,7 +3,7 @@
 use crate::error::Error;
 use crate::validation::report::{build_report, write_report, Provenance};
 use crate::validation::run::estimate_full_seconds;
-use crate::validation::{run_plan, Mode, ValidationPlan};
+use crate::validation::{run_plan, Mode, RunFolder, ValidationPlan};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -39,30 +39,52 @@ pub struct Args {
     /// Overwrite an existing output folder.
     #[arg(long)]
     pub force: bool,
-    /// Rebuild the report of an earlier (possibly interrupted) run from DIR/points/*.json and DIR/plan.toml,
-    /// without simulating.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["full", "quick", "out"])]
+    /// Rebuild the report of an earlier (possibly interrupted) run from DIR/plan.toml and its saved points,
+    /// without simulating; an interrupted point enters with what it measured up to its last checkpoint.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["full", "quick", "out", "resume"])]
     pub rebuild: Option<PathBuf>,
+    /// Continue an interrupted run in DIR with its own plan and mode: finished points are kept, the
+    /// interrupted one continues from its checkpoints (written every `checkpoint_minutes` of the plan).
+    #[arg(
+        long,
+        value_name = "DIR",
+        conflicts_with_all = ["full", "quick", "out", "plan", "minutes", "target_error", "replicas", "seed", "force"]
+    )]
+    pub resume: Option<PathBuf>,
 }
 
-/// Rebuild the report of `dir` from its saved points.
-fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
-    let plan = ValidationPlan::load(&dir.join("plan.toml"))?;
+/// The plan and mode saved in the run folder `dir`.
+fn saved_plan(dir: &std::path::Path) -> anyhow::Result<(ValidationPlan, Mode)> {
+    let plan_path = dir.join("plan.toml");
+    if !plan_path.exists() {
+        anyhow::bail!(
+            "{} is not a validation run folder: it has no plan.toml",
+            dir.display()
+        );
+    }
+    let plan = ValidationPlan::load(&plan_path)?;
     let mode_text = std::fs::read_to_string(dir.join("mode")).unwrap_or_else(|_| "quick".into());
     let mode = if mode_text.trim() == "full" {
         Mode::Full
     } else {
         Mode::Quick
     };
+    Ok((plan, mode))
+}
+
+/// Rebuild the report of `dir` from its saved points (finished, or partial for an interrupted point).
+fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
+    let (plan, mode) = saved_plan(dir)?;
+    let folder = RunFolder::new(dir, plan.checkpoint_minutes);
     let mut points = Vec::new();
     for p in plan.points()? {
-        let path = dir.join("points").join(format!("{}.json", p.label));
-        if let Ok(text) = std::fs::read_to_string(&path) {
-            let outcome: crate::validation::PointOutcome =
-                serde_json::from_str(&text).map_err(|e| Error::Checkpoint {
-                    path: path.clone(),
-                    message: e.to_string(),
-                })?;
+        if let Some(outcome) = folder.load_finished(&p.label)? {
+            points.push(outcome);
+        } else if let Some(outcome) = folder.load_partial(&p.label)? {
+            eprintln!(
+                "{}: interrupted, {} intervals up to its last checkpoint",
+                p.label, outcome.intervals
+            );
             points.push(outcome);
         }
     }
@@ -128,11 +150,9 @@ fn utc_now() -> String {
     )
 }
 
-/// Run `grancasimir validate`.
-pub fn run(args: Args) -> anyhow::Result<()> {
-    if let Some(dir) = &args.rebuild {
-        return rebuild(dir);
-    }
+/// Set up a new run folder from the arguments: the plan (with overrides), the mode, and the folder holding
+/// what a rebuild or a resume needs (the plan and the mode).
+fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf)> {
     let mode = if args.full { Mode::Full } else { Mode::Quick };
     let mut plan = match &args.plan {
         Some(p) => ValidationPlan::load(p)?,
@@ -163,8 +183,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if dir.exists() && !args.force {
         return Err(Error::OutputExists { path: dir }.into());
     }
+    if dir.exists() {
+        // --force: an old run's points must not be taken for this run's.
+        let points = dir.join("points");
+        if points.exists() {
+            std::fs::remove_dir_all(&points).map_err(|e| Error::io(&points, e))?;
+        }
+    }
     std::fs::create_dir_all(dir.join("points")).map_err(|e| Error::io(&dir, e))?;
-    // What a rebuild needs if the run is interrupted: the plan, the mode and the command.
     let saved = [
         (
             "plan.toml",
@@ -174,15 +200,44 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "mode",
             format!("{}\n", if mode == Mode::Full { "full" } else { "quick" }),
         ),
-        (
-            "command",
-            std::env::args().collect::<Vec<_>>().join(" ") + "\n",
-        ),
     ];
     for (name, text) in saved {
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
     }
+    Ok((plan, mode, dir))
+}
+
+/// Run `grancasimir validate`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(dir) = &args.rebuild {
+        return rebuild(dir);
+    }
+    let (plan, mode, dir, command) = match &args.resume {
+        Some(dir) => {
+            let (plan, mode) = saved_plan(dir)?;
+            plan.validate()?;
+            eprintln!("validate: continuing the run in {}", dir.display());
+            let before = std::fs::read_to_string(dir.join("command")).unwrap_or_default();
+            let command = format!(
+                "{} (continued with: {})",
+                before.trim(),
+                std::env::args().collect::<Vec<_>>().join(" ")
+            );
+            (plan, mode, dir.clone(), command)
+        }
+        None => {
+            let (plan, mode, dir) = new_run(&args)?;
+            (
+                plan,
+                mode,
+                dir,
+                std::env::args().collect::<Vec<_>>().join(" "),
+            )
+        }
+    };
+    let path = dir.join("command");
+    std::fs::write(&path, format!("{command}\n")).map_err(|e| Error::io(&path, e))?;
     let points = plan.points()?;
     match mode {
         Mode::Quick => eprintln!(
@@ -222,19 +277,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             b.set_message(label.to_string());
         }
     };
-    let points_dir = dir.join("points");
-    let mut save = |p: &crate::validation::PointOutcome| -> crate::Result<()> {
-        let path = points_dir.join(format!("{}.json", p.label));
-        let text = serde_json::to_string_pretty(p).unwrap_or_default();
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
-    };
-    let outcome = run_plan(&plan, mode, &progress, &mut save)?;
+    let folder = RunFolder::new(&dir, plan.checkpoint_minutes);
+    let outcome = run_plan(&plan, mode, &progress, Some(&folder))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     let report = build_report(&plan, &outcome)?;
     let provenance = Provenance {
-        command: std::env::args().collect::<Vec<_>>().join(" "),
+        command,
         commit: commit(),
         date: utc_now(),
     };

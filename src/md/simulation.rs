@@ -55,6 +55,50 @@ pub struct IntervalRecord {
     pub guard_firings: u64,
 }
 
+impl IntervalRecord {
+    /// The CSV header of [`IntervalRecord::csv_row`] for intruders named `names`.
+    pub fn csv_header(names: &[String]) -> String {
+        let mut cols = vec![
+            "interval".to_string(),
+            "start_time".into(),
+            "duration".into(),
+            "collisions".into(),
+        ];
+        for n in names {
+            cols.push(format!("F_x_{n}"));
+            cols.push(format!("F_y_{n}"));
+        }
+        cols.extend([
+            "T_s_over_T_0".into(),
+            "collision_frequency".into(),
+            "pressure".into(),
+            "guard_firings".into(),
+        ]);
+        cols.join(",")
+    }
+
+    /// One CSV row (shortest round-trip formatting of every number).
+    pub fn csv_row(&self) -> String {
+        let mut cells = vec![
+            self.index.to_string(),
+            format!("{}", self.start_time),
+            format!("{}", self.duration),
+            self.collisions.to_string(),
+        ];
+        for f in &self.force {
+            cells.push(format!("{}", f[0]));
+            cells.push(format!("{}", f[1]));
+        }
+        cells.extend([
+            format!("{}", self.temperature),
+            format!("{}", self.collision_frequency),
+            format!("{}", self.pressure),
+            self.guard_firings.to_string(),
+        ]);
+        cells.join(",")
+    }
+}
+
 /// Structure factors, binned by `|k|` (docs/theory.md section 1.3; estimators in [`super::observers`]).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StructureFactors {

@@ -19,4 +19,4 @@ pub mod report;
 pub mod run;
 
 pub use plan::{Mode, ValidationPlan};
-pub use run::{run_plan, PointOutcome, StopCause, ValidationOutcome};
+pub use run::{run_plan, PointOutcome, RunFolder, StopCause, ValidationOutcome};

@@ -56,6 +56,9 @@ pub struct ValidationPlan {
     pub max_mode: usize,
     /// Interval length tau in collisions per disk.
     pub tau: f64,
+    /// Minutes between checkpoints of a running point (its replicas' states and its outcome so far), so that an
+    /// interrupted run can be continued with `--resume`; 0 checkpoints after every chunk of 5 intervals.
+    pub checkpoint_minutes: f64,
 }
 
 impl Default for ValidationPlan {
@@ -77,6 +80,7 @@ impl Default for ValidationPlan {
             seed: 1,
             max_mode: 24,
             tau: 250.0,
+            checkpoint_minutes: 2.0,
         }
     }
 }
@@ -141,6 +145,13 @@ impl ValidationPlan {
                 "quick_minutes",
                 self.quick_minutes,
                 "quick_minutes > 0",
+            ));
+        }
+        if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes >= 0.0) {
+            return Err(Error::out_of_range(
+                "checkpoint_minutes",
+                self.checkpoint_minutes,
+                "checkpoint_minutes >= 0 (0: after every chunk of intervals)",
             ));
         }
         if self.full_intervals < 10 {

@@ -1,14 +1,17 @@
 //! Running the MD side of a plan: replicas in parallel, adaptive stopping, per-point outcomes.
 
 use super::plan::{Mode, PlanPoint, PointKind, ValidationPlan};
+use crate::error::Error;
 use crate::error::Result;
 use crate::md::{
-    ForceStatistics, MdSettings, Results, SeriesStatistics, Simulation, StopReason, StopRule,
-    StructureFactors,
+    ForceStatistics, IntervalRecord, MdSettings, Results, SeriesStatistics, Simulation, StopReason,
+    StopRule, StructureFactors,
 };
 use crate::state_point::StatePoint;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// Why a point's simulation stopped.
@@ -23,6 +26,8 @@ pub enum StopCause {
     TimeBudget,
     /// The interval count of the plan was reached.
     IntervalLimit,
+    /// The run was interrupted: what was measured up to its last checkpoint (a partial outcome).
+    Interrupted,
 }
 
 impl std::fmt::Display for StopCause {
@@ -32,6 +37,7 @@ impl std::fmt::Display for StopCause {
             StopCause::TargetError => "target error reached",
             StopCause::TimeBudget => "time budget",
             StopCause::IntervalLimit => "interval count reached",
+            StopCause::Interrupted => "interrupted (partial, up to the last checkpoint)",
         })
     }
 }
@@ -130,13 +136,217 @@ fn target_statistics(sims: &[Simulation], point: &PlanPoint) -> Option<SeriesSta
     Some(SeriesStatistics::combine(&parts))
 }
 
+/// The files of a validation run folder `DIR`, so that an interrupted run loses nothing it measured and can be
+/// continued (`grancasimir validate --resume DIR`):
+/// * `DIR/points/<label>.json`: the outcome of a finished point;
+/// * `DIR/points/<label>/replica-<k>.csv`: one row per interval of replica `k` ([`IntervalRecord::csv_row`]),
+///   flushed after every chunk of intervals, kept when the point finishes;
+/// * `DIR/points/<label>/replica-<k>.json`: the replica's complete simulation state (an MD checkpoint, at an
+///   interval boundary), and `DIR/points/<label>/partial.json`: the point's outcome so far, both written every
+///   `checkpoint_minutes` while the point runs and removed when it finishes.
+///
+/// A resumed point continues every replica from its checkpoint: in full mode it then gives bitwise the same
+/// records as an uninterrupted run (rows of the CSV written after the last checkpoint are simulated again).
+#[derive(Debug, Clone)]
+pub struct RunFolder {
+    dir: PathBuf,
+    period: Duration,
+}
+
+impl RunFolder {
+    /// The folder `dir`, checkpointing every `checkpoint_minutes` (0: after every chunk of intervals).
+    pub fn new(dir: impl Into<PathBuf>, checkpoint_minutes: f64) -> Self {
+        RunFolder {
+            dir: dir.into(),
+            period: Duration::from_secs_f64(checkpoint_minutes.max(0.0) * 60.0),
+        }
+    }
+
+    /// The run folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Where the outcome of the finished point `label` is kept.
+    pub fn finished_path(&self, label: &str) -> PathBuf {
+        self.dir.join("points").join(format!("{label}.json"))
+    }
+
+    /// The folder of the running point `label` (interval CSVs, checkpoints, partial outcome).
+    pub fn point_dir(&self, label: &str) -> PathBuf {
+        self.dir.join("points").join(label)
+    }
+
+    fn replica_checkpoint(&self, label: &str, k: usize) -> PathBuf {
+        self.point_dir(label).join(format!("replica-{k}.json"))
+    }
+
+    fn partial_path(&self, label: &str) -> PathBuf {
+        self.point_dir(label).join("partial.json")
+    }
+
+    /// The outcome of point `label` if it finished.
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] if the file exists but cannot be read.
+    pub fn load_finished(&self, label: &str) -> Result<Option<PointOutcome>> {
+        let path = self.finished_path(label);
+        if !path.exists() {
+            return Ok(None);
+        }
+        crate::io::checkpoint::load_json(&path).map(Some)
+    }
+
+    /// The partial outcome of point `label` (up to its last checkpoint) if it was interrupted.
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] if the file exists but cannot be read.
+    pub fn load_partial(&self, label: &str) -> Result<Option<PointOutcome>> {
+        let path = self.partial_path(label);
+        if !path.exists() {
+            return Ok(None);
+        }
+        crate::io::checkpoint::load_json(&path).map(Some)
+    }
+
+    /// Save a finished point and remove its checkpoints and partial outcome (the interval CSVs stay).
+    ///
+    /// # Errors
+    /// [`Error::Io`] if a file cannot be written or removed.
+    pub fn save_finished(&self, outcome: &PointOutcome) -> Result<()> {
+        let path = self.finished_path(&outcome.label);
+        let text = serde_json::to_string_pretty(outcome).unwrap_or_default();
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+        std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
+        let mut stale = vec![self.partial_path(&outcome.label)];
+        stale.extend((0..outcome.seeds.len()).map(|k| self.replica_checkpoint(&outcome.label, k)));
+        for p in stale {
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Checkpoint every replica of point `label` and its partial outcome.
+    fn save_progress(
+        &self,
+        label: &str,
+        sims: &[Simulation],
+        partial: &PointOutcome,
+    ) -> Result<()> {
+        for (k, sim) in sims.iter().enumerate() {
+            sim.save_checkpoint(&self.replica_checkpoint(label, k))?;
+        }
+        crate::io::checkpoint::save_json(&self.partial_path(label), partial)
+    }
+
+    /// The replicas of an interrupted point `label` and the wall time it had run (s), if every replica left a
+    /// checkpoint; `None` if none did (the point starts afresh).
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] for an unreadable or invalid checkpoint, a checkpoint of another seed, or some
+    /// replicas checkpointed and others not.
+    fn load_progress(&self, label: &str, seeds: &[u64]) -> Result<Option<(Vec<Simulation>, f64)>> {
+        let paths: Vec<PathBuf> = (0..seeds.len())
+            .map(|k| self.replica_checkpoint(label, k))
+            .collect();
+        let present = paths.iter().filter(|p| p.exists()).count();
+        if present == 0 {
+            return Ok(None);
+        }
+        if present < paths.len() {
+            return Err(Error::Checkpoint {
+                path: self.point_dir(label),
+                message: format!(
+                    "{present} of {} replica checkpoints present; remove the folder to restart the point",
+                    paths.len()
+                ),
+            });
+        }
+        let mut sims = Vec::with_capacity(paths.len());
+        for (path, &seed) in paths.iter().zip(seeds) {
+            let sim = Simulation::load_checkpoint(path)?;
+            if sim.seed() != seed {
+                return Err(Error::Checkpoint {
+                    path: path.clone(),
+                    message: format!(
+                        "checkpoint of seed {}, but the plan gives this replica seed {seed}",
+                        sim.seed()
+                    ),
+                });
+            }
+            sims.push(sim);
+        }
+        let seconds = self
+            .load_partial(label)?
+            .map(|p| p.wall_seconds)
+            .unwrap_or(0.0);
+        Ok(Some((sims, seconds)))
+    }
+
+    /// Open the interval CSV of every replica of `label`, rewritten from the records the replicas hold.
+    fn open_logs(&self, label: &str, sims: &[Simulation]) -> Result<Vec<IntervalLog>> {
+        let dir = self.point_dir(label);
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        sims.iter()
+            .enumerate()
+            .map(|(k, sim)| IntervalLog::create(&dir.join(format!("replica-{k}.csv")), sim))
+            .collect()
+    }
+}
+
+/// The per-interval CSV of one replica, appended as intervals are measured.
+struct IntervalLog {
+    path: PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+    written: usize,
+}
+
+impl IntervalLog {
+    fn create(path: &Path, sim: &Simulation) -> Result<Self> {
+        let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+        let mut log = IntervalLog {
+            path: path.to_path_buf(),
+            file: std::io::BufWriter::new(file),
+            written: 0,
+        };
+        let header = format!(
+            "# grancasimir validate, seed {}, N = {}; forces on the intruders in T_0/r\n{}\n",
+            sim.seed(),
+            sim.engine().disk_count(),
+            IntervalRecord::csv_header(sim.intruder_names())
+        );
+        log.file
+            .write_all(header.as_bytes())
+            .map_err(|e| Error::io(path, e))?;
+        log.append(sim)?;
+        Ok(log)
+    }
+
+    /// Write the records not yet written, and flush.
+    fn append(&mut self, sim: &Simulation) -> Result<()> {
+        for r in &sim.records()[self.written..] {
+            writeln!(self.file, "{}", r.csv_row()).map_err(|e| Error::io(&self.path, e))?;
+        }
+        self.written = sim.records().len();
+        self.file.flush().map_err(|e| Error::io(&self.path, e))
+    }
+}
+
 /// Run one point: `replicas` simulations in parallel, in chunks of intervals, until the stop rule fires.
 ///
 /// Quick mode stops at the point's time `budget`, or earlier once at least `min_intervals` per replica resolve the
 /// sign of the target at 3 sigma (or reach `target_error`). Full mode runs `full_intervals` intervals.
 ///
+/// With a `folder`, the replicas continue from the point's checkpoints if it was interrupted, every interval is
+/// logged to CSV as it is measured, and the replicas and the partial outcome are checkpointed every
+/// `checkpoint_minutes` ([`RunFolder`]); the time already run counts against the quick-mode budget.
+///
 /// # Errors
-/// An invalid state point or an impossible initial placement.
+/// An invalid state point, an impossible initial placement, an unreadable checkpoint, or a file that cannot be
+/// written.
 pub fn run_point(
     plan: &ValidationPlan,
     point: &PlanPoint,
@@ -144,6 +354,7 @@ pub fn run_point(
     mode: Mode,
     budget: Duration,
     progress: &(dyn Fn(f64) + Sync),
+    folder: Option<&RunFolder>,
 ) -> Result<PointOutcome> {
     let started = Instant::now();
     let state = StatePoint::new(point.phi, plan.alpha)?;
@@ -156,33 +367,69 @@ pub fn run_point(
     let seeds: Vec<u64> = (0..plan.replicas as u64)
         .map(|i| plan.seed + 1000 * index as u64 + i)
         .collect();
-    let mut sims: Vec<Simulation> = seeds
-        .iter()
-        .map(|&s| Simulation::new(&state, &point.configuration, &settings, s))
-        .collect::<Result<_>>()?;
-    sims.par_iter_mut().for_each(|s| {
-        s.warm_up();
-    });
+    let resumed = match folder {
+        Some(f) => f.load_progress(&point.label, &seeds)?,
+        None => None,
+    };
+    let (mut sims, before) = match resumed {
+        Some(found) => found,
+        None => {
+            let mut sims: Vec<Simulation> = seeds
+                .iter()
+                .map(|&s| Simulation::new(&state, &point.configuration, &settings, s))
+                .collect::<Result<_>>()?;
+            sims.par_iter_mut().for_each(|s| {
+                s.warm_up();
+            });
+            (sims, 0.0)
+        }
+    };
+    let elapsed = || Duration::from_secs_f64(before) + started.elapsed();
+    let mut logs = match folder {
+        Some(f) => Some(f.open_logs(&point.label, &sims)?),
+        None => None,
+    };
+    let mut last_save = Instant::now();
     let per_replica_limit = match mode {
         Mode::Quick => usize::MAX,
         Mode::Full => plan.full_intervals.div_ceil(plan.replicas),
     };
     let chunk = 5usize;
     let stop = loop {
-        let done = sims[0].records().len();
+        // Replicas resumed from checkpoints written one after another may hold different counts.
+        let done = sims.iter().map(|s| s.records().len()).min().unwrap_or(0);
         if done >= per_replica_limit {
             break StopCause::IntervalLimit;
         }
-        let n = chunk.min(per_replica_limit - done);
         sims.par_iter_mut().for_each(|s| {
+            let n = chunk.min(per_replica_limit.saturating_sub(s.records().len()));
             for _ in 0..n {
                 s.run_interval();
             }
         });
-        let done = sims[0].records().len();
-        let elapsed = started.elapsed();
+        if let Some(logs) = logs.as_mut() {
+            for (log, sim) in logs.iter_mut().zip(&sims) {
+                log.append(sim)?;
+            }
+        }
+        if let Some(f) = folder {
+            if last_save.elapsed() >= f.period {
+                let partial = outcome(
+                    plan,
+                    point,
+                    &sims,
+                    &seeds,
+                    StopCause::Interrupted,
+                    elapsed(),
+                )?;
+                f.save_progress(&point.label, &sims, &partial)?;
+                last_save = Instant::now();
+            }
+        }
+        let done = sims.iter().map(|s| s.records().len()).min().unwrap_or(0);
         match mode {
             Mode::Quick => {
+                let elapsed = elapsed();
                 progress((elapsed.as_secs_f64() / budget.as_secs_f64()).min(1.0));
                 let watched: Vec<SeriesStatistics> = if done >= plan.min_intervals {
                     target_statistics(&sims, point).into_iter().collect()
@@ -206,10 +453,22 @@ pub fn run_point(
             Mode::Full => progress(done as f64 / per_replica_limit as f64),
         }
     };
+    outcome(plan, point, &sims, &seeds, stop, elapsed())
+}
+
+/// The outcome of a point from its replicas.
+fn outcome(
+    plan: &ValidationPlan,
+    point: &PlanPoint,
+    sims: &[Simulation],
+    seeds: &[u64],
+    stop: StopCause,
+    elapsed: Duration,
+) -> Result<PointOutcome> {
     let results: Vec<Results> = sims.iter().map(Simulation::results).collect();
     let combined = Results::combine(&results)?;
     let pair_force = if point.kind == PointKind::Pair {
-        target_statistics(&sims, point)
+        target_statistics(sims, point)
     } else {
         None
     };
@@ -220,7 +479,7 @@ pub fn run_point(
         alpha: plan.alpha,
         disks: combined.disks,
         intervals: combined.intervals,
-        wall_seconds: started.elapsed().as_secs_f64(),
+        wall_seconds: elapsed.as_secs_f64(),
         collisions: combined.collisions,
         stop,
         temperature_ratio: combined.temperature_ratio,
@@ -230,7 +489,7 @@ pub fn run_point(
         pair_force,
         structure: point.structure.then(|| combined.structure.clone()),
         guard_firings: combined.guard_firings,
-        seeds,
+        seeds: seeds.to_vec(),
     })
 }
 
@@ -263,16 +522,17 @@ pub fn estimate_full_seconds(plan: &ValidationPlan) -> Result<f64> {
     Ok(seconds)
 }
 
-/// Run every point of the plan. `on_point` is called after each point (e.g. to save it), so an interrupted
-/// validation keeps what it measured.
+/// Run every point of the plan. With a `folder` ([`RunFolder`]), each point is saved when it finishes, points
+/// found finished there are taken as they are, and an interrupted point continues from its checkpoints: an
+/// interrupted validation keeps what it measured and `grancasimir validate --resume DIR` continues it.
 ///
 /// # Errors
-/// The first failing point, or an error from `on_point`.
+/// The first failing point, or a file that cannot be read or written.
 pub fn run_plan(
     plan: &ValidationPlan,
     mode: Mode,
     progress: Progress<'_>,
-    on_point: &mut dyn FnMut(&PointOutcome) -> Result<()>,
+    folder: Option<&RunFolder>,
 ) -> Result<ValidationOutcome> {
     plan.validate()?;
     let started = Instant::now();
@@ -286,15 +546,33 @@ pub fn run_plan(
             Mode::Quick => p.weight / total_weight,
             Mode::Full => 1.0 / points.len() as f64,
         };
-        let budget = total.mul_f64(p.weight / total_weight);
-        let base = done_weight;
-        let label = p.label.clone();
-        let outcome = run_point(plan, p, i, mode, budget, &|f| {
-            progress(base + share * f, &label)
-        })?;
+        let finished = match folder {
+            Some(f) => f.load_finished(&p.label)?,
+            None => None,
+        };
+        let outcome = match finished {
+            Some(o) => o,
+            None => {
+                let budget = total.mul_f64(p.weight / total_weight);
+                let base = done_weight;
+                let label = p.label.clone();
+                let o = run_point(
+                    plan,
+                    p,
+                    i,
+                    mode,
+                    budget,
+                    &|f| progress(base + share * f, &label),
+                    folder,
+                )?;
+                if let Some(f) = folder {
+                    f.save_finished(&o)?;
+                }
+                o
+            }
+        };
         done_weight += share;
         progress(done_weight, &p.label);
-        on_point(&outcome)?;
         outcomes.push(outcome);
     }
     Ok(ValidationOutcome {

@@ -1,6 +1,9 @@
 //! Integration tests: validate (theory against MD, through the real binary, on a tiny plan).
 
 use crate::common::run_cli;
+use grancasimir::validation::run::run_point;
+use grancasimir::validation::{run_plan, Mode, RunFolder, StopCause, ValidationPlan};
+use std::time::Duration;
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!(
@@ -78,6 +81,128 @@ fn quick_validation_writes_a_report_with_verdicts() {
     ]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    // Every point finished: a resume takes them as they are and writes the same table.
+    let rows = |path: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(str::to_string)
+            .collect()
+    };
+    let before = rows(&out.join("forces.csv"));
+    let o = run_cli(&["validate", "--resume", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(rows(&out.join("forces.csv")), before);
+    // A folder that is not a run folder is refused, naming what is missing.
+    let o = run_cli(&["validate", "--resume", out.join("points").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("plan.toml"));
+    let _ = std::fs::remove_dir_all(base);
+}
+
+/// A small full-mode plan: one pair in a box of 60 r (334 disks), 2 replicas, checkpoints after every chunk.
+fn small_full_plan(full_intervals: usize) -> ValidationPlan {
+    ValidationPlan {
+        pair_phis: vec![0.3],
+        structure_phis: vec![],
+        triple_phis: vec![],
+        box_side: 60.0,
+        radius: 4.0,
+        distance: 14.0,
+        tau: 5.0,
+        max_mode: 4,
+        full_intervals,
+        replicas: 2,
+        seed: 5,
+        checkpoint_minutes: 0.0,
+        ..ValidationPlan::default()
+    }
+}
+
+#[test]
+fn interrupted_validation_continues_with_the_same_records() {
+    let base = temp_dir("resume");
+    let no_progress = |_: f64, _: &str| {};
+    // Uninterrupted: 12 intervals, 6 per replica.
+    let whole_folder = RunFolder::new(base.join("whole"), 0.0);
+    let whole = run_plan(
+        &small_full_plan(12),
+        Mode::Full,
+        &no_progress,
+        Some(&whole_folder),
+    )
+    .unwrap();
+    let whole = &whole.points[0];
+    let label = whole.label.clone();
+    assert_eq!(whole.intervals, 12);
+    // Interrupted after 3 intervals per replica: the point ran but was never saved as finished, so its
+    // checkpoints, partial outcome and CSVs are what a killed run leaves.
+    let folder = RunFolder::new(base.join("cut"), 0.0);
+    let short = small_full_plan(6);
+    let point = &short.points().unwrap()[0];
+    let first = run_point(
+        &short,
+        point,
+        0,
+        Mode::Full,
+        Duration::MAX,
+        &|_| {},
+        Some(&folder),
+    )
+    .unwrap();
+    assert_eq!(first.intervals, 6);
+    let partial = folder
+        .load_partial(&label)
+        .unwrap()
+        .expect("a partial outcome");
+    assert_eq!(partial.stop, StopCause::Interrupted);
+    assert_eq!(partial.intervals, 6);
+    assert!(folder.load_finished(&label).unwrap().is_none());
+    // Continued to 12: the same records as the uninterrupted run, bit for bit.
+    let resumed = run_plan(
+        &small_full_plan(12),
+        Mode::Full,
+        &no_progress,
+        Some(&folder),
+    )
+    .unwrap();
+    let resumed = &resumed.points[0];
+    assert_eq!(resumed.intervals, 12);
+    assert_eq!(resumed.collisions, whole.collisions);
+    let (a, b) = (whole.pair_force.unwrap(), resumed.pair_force.unwrap());
+    assert_eq!(a.mean.to_bits(), b.mean.to_bits());
+    assert_eq!(a.standard_error.to_bits(), b.standard_error.to_bits());
+    assert_eq!(a.sigma.to_bits(), b.sigma.to_bits());
+    assert_eq!(
+        whole.temperature_ratio.mean.to_bits(),
+        resumed.temperature_ratio.mean.to_bits()
+    );
+    for k in 0..2 {
+        let csv = |f: &RunFolder| {
+            std::fs::read_to_string(f.point_dir(&label).join(format!("replica-{k}.csv"))).unwrap()
+        };
+        assert_eq!(csv(&whole_folder), csv(&folder), "replica {k}");
+        assert_eq!(
+            csv(&folder).lines().filter(|l| !l.starts_with('#')).count(),
+            1 + 6
+        );
+    }
+    // Finished: saved, checkpoints removed; a further run takes the point as it is.
+    assert!(folder.load_finished(&label).unwrap().is_some());
+    assert!(folder.load_partial(&label).unwrap().is_none());
+    assert!(!folder.point_dir(&label).join("replica-0.json").exists());
+    let again = run_plan(
+        &small_full_plan(12),
+        Mode::Full,
+        &no_progress,
+        Some(&folder),
+    )
+    .unwrap();
+    assert_eq!(
+        again.points[0].wall_seconds.to_bits(),
+        resumed.wall_seconds.to_bits()
+    );
     let _ = std::fs::remove_dir_all(base);
 }
 
