@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{Configuration, Intruder};
+use crate::md::KickSchedule;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -59,6 +60,10 @@ pub struct ValidationPlan {
     /// Minutes between checkpoints of a running point (its replicas' states and its outcome so far), so that an
     /// interrupted run can be continued with `--resume`; 0 checkpoints after every chunk of 5 intervals.
     pub checkpoint_minutes: f64,
+    /// Kicks per disk per Enskog collision time (`md` key `kick_rate`).
+    pub kick_rate: f64,
+    /// Kick schedule, `per-disk` or `global` (`md` key `schedule`).
+    pub schedule: KickSchedule,
 }
 
 impl Default for ValidationPlan {
@@ -81,6 +86,8 @@ impl Default for ValidationPlan {
             max_mode: 24,
             tau: 250.0,
             checkpoint_minutes: 2.0,
+            kick_rate: 1.0,
+            schedule: KickSchedule::PerDisk,
         }
     }
 }
@@ -152,6 +159,13 @@ impl ValidationPlan {
                 "checkpoint_minutes",
                 self.checkpoint_minutes,
                 "checkpoint_minutes >= 0 (0: after every chunk of intervals)",
+            ));
+        }
+        if !(self.kick_rate.is_finite() && self.kick_rate > 0.0) {
+            return Err(Error::out_of_range(
+                "kick_rate",
+                self.kick_rate,
+                "kick_rate > 0 (kicks per disk per Enskog collision time)",
             ));
         }
         if self.full_intervals < 10 {
@@ -279,6 +293,28 @@ mod tests {
         assert_eq!(tx.intruders()[2].center, [15.0, 100.0]);
         let ty = &points[7].configuration;
         assert_eq!(ty.intruders()[2].center, [85.0, 130.0]);
+    }
+
+    #[test]
+    fn driving_and_checkpoint_keys_are_read_and_checked() {
+        let plan: ValidationPlan =
+            toml::from_str("kick_rate = 0.5\nschedule = \"global\"\ncheckpoint_minutes = 0.0\n")
+                .unwrap();
+        assert_eq!(plan.kick_rate, 0.5);
+        assert_eq!(plan.schedule, KickSchedule::Global);
+        plan.validate().unwrap();
+        for (key, text) in [
+            ("kick_rate", "kick_rate = 0.0"),
+            ("checkpoint_minutes", "checkpoint_minutes = -1.0"),
+        ] {
+            let plan: ValidationPlan = toml::from_str(text).unwrap();
+            let e = plan.validate().unwrap_err().to_string();
+            assert!(e.contains(key), "{e}");
+        }
+        // Plans saved before these keys existed still load, with the defaults.
+        let old: ValidationPlan = toml::from_str("pair_phis = [0.24]\n").unwrap();
+        assert_eq!((old.kick_rate, old.schedule), (1.0, KickSchedule::PerDisk));
+        assert_eq!(old.checkpoint_minutes, 2.0);
     }
 
     #[test]

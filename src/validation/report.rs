@@ -4,7 +4,7 @@
 use super::plan::{PointKind, ValidationPlan};
 use super::run::{PointOutcome, ValidationOutcome};
 use crate::error::{Error, Result};
-use crate::md::SeriesStatistics;
+use crate::md::{KickSchedule, SeriesStatistics};
 use crate::plot::lines::{render, LegendPosition, Panel, Scale, Series};
 use crate::state_point::StatePoint;
 use crate::theory::casimir::{nonadditivity, pair_force_at, PressureTable};
@@ -727,9 +727,10 @@ pub fn markdown(
     let _ = writeln!(
         s,
         "Command `{}`, commit `{}`, {}. Wall time {:.0} s. Reference pair L = {}, R = {}, D_AB = {}, alpha = {}, \
-         tau = {} collisions per disk, {} replicas per point. Forces in T_0/r, F_AB > 0 repulsion, errors are one \
-         standard error (block averaging); the theory is multiplied by the measured T_s/T_0 before comparing \
-         (F is proportional to T). phi is the packing fraction of the free area (box minus intruders).\n",
+         tau = {} collisions per disk, {} replicas per point, {} kicks at {} per disk per Enskog collision time. \
+         Forces in T_0/r, F_AB > 0 repulsion, errors are one standard error (block averaging); the theory is \
+         multiplied by the measured T_s/T_0 before comparing (F is proportional to T). phi is the packing \
+         fraction of the free area (box minus intruders).\n",
         provenance.command,
         provenance.commit,
         provenance.date,
@@ -739,7 +740,12 @@ pub fn markdown(
         plan.distance,
         plan.alpha,
         plan.tau,
-        plan.replicas
+        plan.replicas,
+        match plan.schedule {
+            KickSchedule::PerDisk => "paired per-disk",
+            KickSchedule::Global => "global",
+        },
+        plan.kick_rate
     );
     let _ = writeln!(s, "## Pair force against phi\n");
     let _ = writeln!(

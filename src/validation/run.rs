@@ -362,6 +362,8 @@ pub fn run_point(
         tau: plan.tau,
         samples: if point.structure { 4 } else { 0 },
         max_mode: plan.max_mode,
+        kick_rate: plan.kick_rate,
+        schedule: plan.schedule,
         ..MdSettings::default()
     };
     let seeds: Vec<u64> = (0..plan.replicas as u64)
@@ -506,6 +508,8 @@ pub fn estimate_full_seconds(plan: &ValidationPlan) -> Result<f64> {
         let state = StatePoint::new(p.phi, plan.alpha)?;
         let settings = MdSettings {
             warmup: 20.0,
+            kick_rate: plan.kick_rate,
+            schedule: plan.schedule,
             ..MdSettings::default()
         };
         let mut sim = Simulation::new(&state, &p.configuration, &settings, plan.seed)?;
