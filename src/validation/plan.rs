@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{Configuration, Intruder};
-use crate::md::KickSchedule;
+use crate::md::{KickSchedule, MdSettings};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -161,13 +161,8 @@ impl ValidationPlan {
                 "checkpoint_minutes >= 0 (0: after every chunk of intervals)",
             ));
         }
-        if !(self.kick_rate.is_finite() && self.kick_rate > 0.0) {
-            return Err(Error::out_of_range(
-                "kick_rate",
-                self.kick_rate,
-                "kick_rate > 0 (kicks per disk per Enskog collision time)",
-            ));
-        }
+        // The MD settings of every point, checked once here (`tau`, `max_mode`, `kick_rate`; errors name the key).
+        self.md_settings(false).validate()?;
         if self.full_intervals < 10 {
             return Err(Error::out_of_range(
                 "full_intervals",
@@ -182,6 +177,18 @@ impl ValidationPlan {
             return Err(Error::invalid("pair_phis", "the plan has no points"));
         }
         Ok(())
+    }
+
+    /// The MD settings of a point (`structure`: whether it samples the structure factors).
+    pub fn md_settings(&self, structure: bool) -> MdSettings {
+        MdSettings {
+            tau: self.tau,
+            samples: if structure { 4 } else { 0 },
+            max_mode: self.max_mode,
+            kick_rate: self.kick_rate,
+            schedule: self.schedule,
+            ..MdSettings::default()
+        }
     }
 
     /// The reference pair at centre distance `distance`: A left of B on `y = L/2`.
@@ -306,6 +313,7 @@ mod tests {
         for (key, text) in [
             ("kick_rate", "kick_rate = 0.0"),
             ("checkpoint_minutes", "checkpoint_minutes = -1.0"),
+            ("tau", "tau = -5.0"),
         ] {
             let plan: ValidationPlan = toml::from_str(text).unwrap();
             let e = plan.validate().unwrap_err().to_string();

@@ -358,14 +358,7 @@ pub fn run_point(
 ) -> Result<PointOutcome> {
     let started = Instant::now();
     let state = StatePoint::new(point.phi, plan.alpha)?;
-    let settings = MdSettings {
-        tau: plan.tau,
-        samples: if point.structure { 4 } else { 0 },
-        max_mode: plan.max_mode,
-        kick_rate: plan.kick_rate,
-        schedule: plan.schedule,
-        ..MdSettings::default()
-    };
+    let settings = plan.md_settings(point.structure);
     let seeds: Vec<u64> = (0..plan.replicas as u64)
         .map(|i| plan.seed + 1000 * index as u64 + i)
         .collect();
@@ -508,9 +501,7 @@ pub fn estimate_full_seconds(plan: &ValidationPlan) -> Result<f64> {
         let state = StatePoint::new(p.phi, plan.alpha)?;
         let settings = MdSettings {
             warmup: 20.0,
-            kick_rate: plan.kick_rate,
-            schedule: plan.schedule,
-            ..MdSettings::default()
+            ..plan.md_settings(false)
         };
         let mut sim = Simulation::new(&state, &p.configuration, &settings, plan.seed)?;
         let t = Instant::now();
