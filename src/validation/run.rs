@@ -1,8 +1,7 @@
 //! Running the MD side of a plan: replicas in parallel, adaptive stopping, per-point outcomes.
 
 use super::plan::{Mode, PlanPoint, PointKind, ValidationPlan};
-use crate::error::Error;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::md::{
     ForceStatistics, IntervalRecord, MdSettings, Results, SeriesStatistics, Simulation, StopReason,
     StopRule, StructureFactors,
@@ -162,11 +161,6 @@ impl RunFolder {
         }
     }
 
-    /// The run folder.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     /// Where the outcome of the finished point `label` is kept.
     pub fn finished_path(&self, label: &str) -> PathBuf {
         self.dir.join("points").join(format!("{label}.json"))
@@ -209,16 +203,13 @@ impl RunFolder {
         crate::io::checkpoint::load_json(&path).map(Some)
     }
 
-    /// Save a finished point and remove its checkpoints and partial outcome (the interval CSVs stay).
+    /// Save a finished point (atomically) and remove its checkpoints and partial outcome (the interval CSVs
+    /// stay).
     ///
     /// # Errors
-    /// [`Error::Io`] if a file cannot be written or removed.
+    /// [`Error::Io`] or [`Error::Checkpoint`] if a file cannot be written or removed.
     pub fn save_finished(&self, outcome: &PointOutcome) -> Result<()> {
-        let path = self.finished_path(&outcome.label);
-        let text = serde_json::to_string_pretty(outcome).unwrap_or_default();
-        let tmp = path.with_extension("json.tmp");
-        std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-        std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
+        crate::io::checkpoint::save_json(&self.finished_path(&outcome.label), outcome)?;
         let mut stale = vec![self.partial_path(&outcome.label)];
         stale.extend((0..outcome.seeds.len()).map(|k| self.replica_checkpoint(&outcome.label, k)));
         for p in stale {
