@@ -14,6 +14,7 @@
 use crate::cli::print_warnings;
 use crate::geometry::Configuration;
 use crate::io::config::{ConfigFile, StateOverrides};
+use crate::md::statistics::SeriesStatistics;
 use crate::md::{IntervalRecord, KickSchedule, MdSettings, Results, Simulation};
 use crate::state_point::{Driving, StatePoint};
 use anyhow::Context;
@@ -369,25 +370,20 @@ fn print_summary(results: &Results, summary: &Summary, out: &Path) {
     );
     for f in &results.forces {
         println!(
-            "intruder {}: F_x = {:.5} +- {:.5} (sigma {:.4}), F_y = {:.5} +- {:.5} (sigma {:.4})  [T_0/r]",
+            "intruder {}: F_x = {} (sigma {}), F_y = {} (sigma {})  [T_0/r]",
             f.name,
-            f.force_x.mean,
-            f.force_x.standard_error,
-            f.force_x.sigma,
-            f.force_y.mean,
-            f.force_y.standard_error,
-            f.force_y.sigma
+            mean_and_error(&f.force_x, 5),
+            spread(&f.force_x, 4),
+            mean_and_error(&f.force_y, 5),
+            spread(&f.force_y, 4)
         );
     }
     println!(
-        "T_s/T_0 = {:.5} +- {:.5}; collision frequency {:.5} +- {:.5} (Enskog at T_0: {:.5}); pressure {:.5} +- {:.5} T_0/r^2",
-        results.temperature_ratio.mean,
-        results.temperature_ratio.standard_error,
-        results.collision_frequency.mean,
-        results.collision_frequency.standard_error,
+        "T_s/T_0 = {}; collision frequency {} (Enskog at T_0: {:.5}); pressure {} T_0/r^2",
+        mean_and_error(&results.temperature_ratio, 5),
+        mean_and_error(&results.collision_frequency, 5),
         results.enskog_collision_frequency,
-        results.pressure.mean,
-        results.pressure.standard_error
+        mean_and_error(&results.pressure, 5)
     );
     println!(
         "collapse guard fired {} times in {} collisions; {:.0} collisions per CPU-second; wrote {}",
@@ -396,4 +392,22 @@ fn print_summary(results: &Results, summary: &Summary, out: &Path) {
         summary.collisions_per_cpu_second,
         out.display()
     );
+}
+
+/// `mean +- error`, or `mean +- n/a` when one sample cannot give an error.
+fn mean_and_error(s: &SeriesStatistics, digits: usize) -> String {
+    if s.samples < 2 {
+        format!("{:.digits$} +- n/a", s.mean)
+    } else {
+        format!("{:.digits$} +- {:.digits$}", s.mean, s.standard_error)
+    }
+}
+
+/// The Gaussian sigma, or `n/a` from one sample.
+fn spread(s: &SeriesStatistics, digits: usize) -> String {
+    if s.samples < 2 {
+        "n/a".to_string()
+    } else {
+        format!("{:.digits$}", s.sigma)
+    }
 }

@@ -95,14 +95,82 @@ pub struct StateOverrides {
     pub temperature: Option<f64>,
 }
 
+/// The configuration files of `data/configs/`, built into the binary: (path relative to the repository, text).
+pub const SHIPPED_CONFIGS: [(&str, &str); 11] = [
+    (
+        "data/configs/reference.toml",
+        include_str!("../../data/configs/reference.toml"),
+    ),
+    (
+        "data/configs/square.toml",
+        include_str!("../../data/configs/square.toml"),
+    ),
+    (
+        "data/configs/triple-x.toml",
+        include_str!("../../data/configs/triple-x.toml"),
+    ),
+    (
+        "data/configs/triple-y.toml",
+        include_str!("../../data/configs/triple-y.toml"),
+    ),
+    (
+        "data/configs/chain-2.toml",
+        include_str!("../../data/configs/chain-2.toml"),
+    ),
+    (
+        "data/configs/chain-3.toml",
+        include_str!("../../data/configs/chain-3.toml"),
+    ),
+    (
+        "data/configs/chain-4.toml",
+        include_str!("../../data/configs/chain-4.toml"),
+    ),
+    (
+        "data/configs/chain-5.toml",
+        include_str!("../../data/configs/chain-5.toml"),
+    ),
+    (
+        "data/configs/chain-6.toml",
+        include_str!("../../data/configs/chain-6.toml"),
+    ),
+    (
+        "data/configs/chain-7.toml",
+        include_str!("../../data/configs/chain-7.toml"),
+    ),
+    (
+        "data/configs/chain-8.toml",
+        include_str!("../../data/configs/chain-8.toml"),
+    ),
+];
+
+/// The built-in text of a shipped configuration named by `path` (as `data/configs/NAME.toml`, optionally
+/// prefixed by `./`).
+fn shipped_config(path: &Path) -> Option<&'static str> {
+    let path = path.strip_prefix(".").unwrap_or(path);
+    SHIPPED_CONFIGS
+        .iter()
+        .find(|(name, _)| Path::new(name) == path)
+        .map(|(_, text)| *text)
+}
+
 impl ConfigFile {
     /// Read and parse a TOML configuration file.
     ///
     /// # Errors
     /// [`Error::Io`] if the file cannot be read, [`Error::Config`] if it is not valid TOML or has an unknown or
     /// mistyped key (the message names it, with line and column).
+    ///
+    /// A path `data/configs/NAME.toml` of a configuration shipped with the crate (see [`SHIPPED_CONFIGS`])
+    /// that does not exist relative to the working directory is read from the copy built into the binary,
+    /// so the defaults and the README's commands work from any folder.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = match std::fs::read_to_string(path) {
+            Ok(text) => text,
+            Err(e) => match shipped_config(path) {
+                Some(text) if e.kind() == std::io::ErrorKind::NotFound => text.to_string(),
+                _ => return Err(Error::io(path, e)),
+            },
+        };
         let mut config = Self::parse(&text).map_err(|e| match e {
             Error::Config { message, .. } => Error::Config {
                 path: path.to_path_buf(),
@@ -215,6 +283,32 @@ impl ConfigFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_shipped_configuration_is_built_in_and_parses() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/configs");
+        let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|name| name.ends_with(".toml"))
+            .map(|name| format!("data/configs/{name}"))
+            .collect();
+        on_disk.sort();
+        let mut built_in: Vec<String> =
+            SHIPPED_CONFIGS.iter().map(|(n, _)| n.to_string()).collect();
+        built_in.sort();
+        assert_eq!(on_disk, built_in, "data/configs and SHIPPED_CONFIGS differ");
+        for (name, text) in SHIPPED_CONFIGS {
+            ConfigFile::parse(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(shipped_config(Path::new(name)), Some(text));
+            assert_eq!(
+                shipped_config(&Path::new(".").join(name)),
+                Some(text),
+                "./{name}"
+            );
+        }
+        assert_eq!(shipped_config(Path::new("configs/square.toml")), None);
+    }
 
     #[test]
     fn unknown_key_is_an_error_that_names_it() {
