@@ -184,7 +184,7 @@ pub fn write_csv(
 /// Arguments of `grancasimir force`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Configuration file (TOML: phi, alpha, box_side, [[intruder]] tables with x, y, radius; see data/configs/).
+    /// Configuration file (TOML: phi, alpha, box_side, `[[intruder]]` tables with x, y, radius; see data/configs/).
     pub config: PathBuf,
     /// State-point and model flags.
     #[command(flatten)]

@@ -9,8 +9,8 @@
 //! * Pair force of a two-intruder configuration, per interval: `F_AB = (f_B - f_A) . e_AB / 2`, the average of
 //!   the two intruders' readings in SSW12's convention (`F_AB > 0` repulsion); both intruders see the same mean
 //!   force by symmetry, so the average halves the variance at no cost.
-//! * Standard errors: block averaging per replica ([`SeriesStatistics::of`]), replicas combined with
-//!   [`SeriesStatistics::combine`].
+//! * Standard errors: block averaging per replica ([`SeriesStatistics::of`](crate::md::statistics::SeriesStatistics::of)), replicas combined with
+//!   [`SeriesStatistics::combine`](crate::md::statistics::SeriesStatistics::combine).
 //! * The theory is evaluated at the measured steady temperature: forces are proportional to the temperature
 //!   (docs/theory.md 6.3), so the theory value in `T_0/r` is multiplied by `T_s/T_0`.
 

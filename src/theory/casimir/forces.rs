@@ -9,7 +9,7 @@
 //! repulsion), and [`pair_force`] returns `F_AB = -(f_A . e_AB)`.
 //!
 //! # Quadrature over the surface
-//! The offset range `(-R, R)` is split at the [`breakpoints`](crate::geometry::chords::breakpoints) where the set
+//! The offset range `(-R, R)` is split at the [`breakpoints`] where the set
 //! of obstacles changes; on each segment `[a, b]` the substitution `s = c + h sin theta` (`c = (a+b)/2`,
 //! `h = (b-a)/2`) turns the square-root behaviour of the chords at both ends into a smooth function of `theta`,
 //! integrated by Gauss-Legendre with [`TableSettings::surface_nodes`](super::TableSettings) nodes on an undivided
