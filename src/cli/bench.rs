@@ -13,6 +13,7 @@ use crate::{Configuration, StatePoint};
 
 /// Arguments of `grancasimir bench`.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// What to benchmark (only `md`).
     #[arg(value_parser = ["md"])]

@@ -59,6 +59,7 @@ pub const ARROWS_PER_SIDE: usize = 25;
 
 /// Arguments of `grancasimir field`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Configuration file of the fixed intruders (TOML; see data/configs/).
     #[arg(default_value = DEFAULT_CONFIG)]

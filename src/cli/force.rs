@@ -183,6 +183,7 @@ pub fn write_csv(
 
 /// Arguments of `grancasimir force`.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Configuration file (TOML: phi, alpha, box_side, `[[intruder]]` tables with x, y, radius; see data/configs/).
     pub config: PathBuf,

@@ -27,6 +27,7 @@ use std::time::Instant;
 
 /// Arguments of `grancasimir md`.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Configuration file (TOML: state keys, box_side, `[[intruder]]`, `[md]`). Without it: the SSW12 reference
     /// system (L = 200, R = 10, D = 30, phi = 0.66, alpha = 0.8).

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 
 /// Arguments of `grancasimir nonadditivity`.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Configuration file (TOML; see data/configs/triple-x.toml).
     pub config: PathBuf,

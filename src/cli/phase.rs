@@ -155,6 +155,7 @@ pub const DEFAULT_SURFACE_ALPHAS: [f64; 8] = [0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0
 
 /// Arguments of `grancasimir phase`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The plane: x-y parameters, the third fixed.
     #[arg(long, value_enum, default_value = "phi-alpha")]

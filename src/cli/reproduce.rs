@@ -27,6 +27,7 @@ use std::time::Instant;
 
 /// Arguments of `grancasimir reproduce`.
 #[derive(Debug, Clone, Default, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Output folder: figures in DIR/figures, CSV and summary.md in DIR/data [default: figures/ and
     /// data/reproduce/ in the current folder].

@@ -81,6 +81,7 @@ impl FluidFlags {
 
 /// Arguments of `grancasimir state`.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Packing fraction phi of the small disks, 0 < phi < 0.9069.
     #[arg(long)]

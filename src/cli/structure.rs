@@ -22,6 +22,7 @@ pub const COLUMNS: [&str; 8] = ["k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", 
 
 /// Arguments of `grancasimir structure`.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Packing fraction(s) phi, comma-separated (e.g. 0.24,0.66): one table (and one figure panel) each.
     #[arg(long, value_delimiter = ',')]

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 /// Arguments of `grancasimir validate`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Quick mode (the default): a time budget of about 13 minutes of simulation, points stop early once the
     /// sign of their force is resolved at 3 sigma.

@@ -315,6 +315,14 @@ fn negative_tau_is_refused() {
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("tau") && stderr.contains("-5"), "{stderr}");
+    // Written as two words, the negative number is a value, not an unknown option.
+    let out = run_cli(&["md", "--tau", "-5", "--out", "/nonexistent/never"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("parameter `tau` = -5 is out of range"),
+        "{stderr}"
+    );
 }
 
 #[test]
