@@ -156,7 +156,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         };
         systems.extend(sizes.iter().map(|&n| (0.66, box_side_for(n, 0.66))));
     }
+    eprintln!(
+        "# machine: {}; load average {}; schedule {}, kick rate {} per Enskog collision time, one thread",
+        cpu_model().unwrap_or_else(|| "unknown processor".to_string()),
+        load_average().unwrap_or_else(|| "unknown".to_string()),
+        clap::ValueEnum::to_possible_value(&args.schedule)
+            .map(|v| v.get_name().to_string())
+            .unwrap_or_default(),
+        args.kick_rate
+    );
     println!("n,phi,alpha,collisions,cpu_seconds,collisions_per_cpu_second");
+    let mut rates: Vec<(usize, f64, f64)> = Vec::new();
     for (phi, l) in systems {
         let mut rows = Vec::new();
         for _ in 0..args.repeat.max(1) {
@@ -175,6 +185,92 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             r.cpu_seconds,
             r.collisions as f64 / r.cpu_seconds
         );
+        rates.push((r.n, r.phi, r.collisions as f64 / r.cpu_seconds));
+    }
+    for line in bar_summary(&rates) {
+        eprintln!("{line}");
     }
     Ok(())
+}
+
+/// The speed bar of the MD engine (3 million collisions per CPU-second on both reference systems, cost per
+/// collision flat within 30 % from N = 1000 to 100000), checked against the rows `(n, phi, rate)` measured.
+pub fn bar_summary(rates: &[(usize, f64, f64)]) -> Vec<String> {
+    const BAR: f64 = 3.0e6;
+    let mut lines = Vec::new();
+    // The two reference systems come first and are at L = 200 (N = 3008 and 8271).
+    let reference: Vec<_> = rates
+        .iter()
+        .filter(|(n, phi, _)| (*phi == 0.24 && *n == 3008) || (*phi == 0.66 && *n == 8271))
+        .collect();
+    if !reference.is_empty() {
+        let text: Vec<String> = reference
+            .iter()
+            .map(|(n, phi, r)| format!("{:.2} M (N = {n}, phi = {phi})", r / 1e6))
+            .collect();
+        let met = reference.iter().all(|(_, _, r)| *r >= BAR);
+        lines.push(format!(
+            "# bar: >= 3 M collisions per CPU-second on the reference systems: {} -> {}",
+            text.join(", "),
+            if met { "met" } else { "not met" }
+        ));
+    }
+    let small = rates.iter().find(|(n, phi, _)| *n <= 1100 && *phi == 0.66);
+    let large = rates
+        .iter()
+        .find(|(n, phi, _)| *n >= 90_000 && *phi == 0.66);
+    if let (Some(s), Some(l)) = (small, large) {
+        let ratio = s.2 / l.2;
+        lines.push(format!(
+            "# bar: cost per collision N = {} -> {}: x{ratio:.2} (flat within 30 % means <= 1.30) -> {}",
+            s.0,
+            l.0,
+            if ratio <= 1.3 { "met" } else { "not met" }
+        ));
+    }
+    lines
+}
+
+/// The processor's model name from /proc/cpuinfo.
+fn cpu_model() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    text.lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split(':').nth(1))
+        .map(|v| v.trim().to_string())
+}
+
+/// The 1-, 5- and 15-minute load averages from /proc/loadavg.
+fn load_average() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let parts: Vec<&str> = text.split_whitespace().take(3).collect();
+    (parts.len() == 3).then(|| parts.join(" "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bar_summary_reads_the_reference_rows_and_the_scaling_ratio() {
+        let rows = [
+            (3008, 0.24, 3.1e6),
+            (8271, 0.66, 2.0e6),
+            (1000, 0.66, 4.0e6),
+            (100000, 0.66, 3.2e6),
+        ];
+        let lines = bar_summary(&rows);
+        assert_eq!(lines.len(), 2);
+        assert!(
+            lines[0].contains("3.10 M (N = 3008") && lines[0].ends_with("not met"),
+            "{}",
+            lines[0]
+        );
+        assert!(
+            lines[1].contains("x1.25") && lines[1].ends_with("-> met"),
+            "{}",
+            lines[1]
+        );
+        assert!(bar_summary(&[(1000, 0.66, 1.0)]).is_empty());
+    }
 }
