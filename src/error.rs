@@ -74,6 +74,14 @@ pub enum Error {
         /// Backend message.
         message: String,
     },
+    /// A data file of the project's own (an interval log, say) that cannot be read back.
+    #[error("data file {path}: {message}")]
+    DataFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A CSV writing error.
     #[error("CSV error: {0}")]
     Csv(#[from] csv::Error),

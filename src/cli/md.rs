@@ -9,7 +9,9 @@
 //!   bitwise the same trajectory as an uninterrupted run;
 //! * `summary.json`: mean, standard error (block averaging) and Gaussian sigma of `F_x`, `F_y` per intruder,
 //!   `T_s/T_0`, collision frequency, pressure, guard firings, collisions per second;
-//! * `structure.csv`: the structure factors binned by `|k|`.
+//! * `structure.csv`: the structure factors binned by `|k|`;
+//! * `force-distribution.png`: per intruder, the histograms of the per-interval `F_x` and `F_y` with their
+//!   Gaussian fits (all replicas pooled; written when there are intruders and at least two intervals).
 
 use crate::cli::print_warnings;
 use crate::geometry::Configuration;
@@ -158,7 +160,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .expect("valid template"),
     );
-    let outcomes: Vec<anyhow::Result<(Results, u64, f64, u64)>> = (0..replicas)
+    let outcomes: Vec<anyhow::Result<ReplicaOutcome>> = (0..replicas)
         .into_par_iter()
         .map(|k| {
             run_replica(
@@ -177,12 +179,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut digests = Vec::new();
     let mut cpu = 0.0;
     let mut collisions = 0u64;
+    let mut names = Vec::new();
+    // Per intruder, the per-interval forces of all replicas.
+    let mut forces: Vec<Vec<[f64; 2]>> = Vec::new();
     for o in outcomes {
-        let (r, digest, c, n) = o?;
-        parts.push(r);
-        digests.push(format!("{digest:016x}"));
-        cpu += c;
-        collisions += n;
+        let o = o?;
+        parts.push(o.results);
+        digests.push(format!("{:016x}", o.digest));
+        cpu += o.cpu_seconds;
+        collisions += o.collisions;
+        forces.resize(o.names.len(), Vec::new());
+        for record in &o.forces {
+            for (k, f) in record.iter().enumerate() {
+                forces[k].push(*f);
+            }
+        }
+        names = o.names;
     }
     let results = Results::combine(&parts)?;
     let wall = started.elapsed().as_secs_f64();
@@ -203,6 +215,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     std::fs::write(out.join("summary.json"), text)
         .with_context(|| format!("cannot write {}", out.join("summary.json").display()))?;
     write_structure(&out.join("structure.csv"), &results)?;
+    let figure = out.join("force-distribution.png");
+    if !names.is_empty() && results.intervals >= 2 {
+        let caption = format!(
+            "phi = {}, alpha = {}, {} intervals of tau = {}",
+            results.packing_fraction, results.restitution, results.intervals, results.tau
+        );
+        crate::plot::distribution::draw_force_distribution(&figure, &names, &forces, &caption)
+            .with_context(|| format!("cannot draw {}", figure.display()))?;
+    }
     print_summary(&results, &summary, &out);
     Ok(())
 }
@@ -270,7 +291,7 @@ fn run_replica(
     k: usize,
     fresh: bool,
     bar: &ProgressBar,
-) -> anyhow::Result<(Results, u64, f64, u64)> {
+) -> anyhow::Result<ReplicaOutcome> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let checkpoint = dir.join("checkpoint.json");
     let seed = description.settings.seed + k as u64;
@@ -328,7 +349,25 @@ fn run_replica(
         _ => 0.0,
     };
     let collisions = sim.engine().counters().disk_collisions - collisions0;
-    Ok((sim.results(), sim.engine().state_digest(), cpu, collisions))
+    Ok(ReplicaOutcome {
+        results: sim.results(),
+        digest: sim.engine().state_digest(),
+        cpu_seconds: cpu,
+        collisions,
+        forces: sim.records().iter().map(|r| r.force.clone()).collect(),
+        names: sim.intruder_names().to_vec(),
+    })
+}
+
+/// What one replica hands back.
+struct ReplicaOutcome {
+    results: Results,
+    digest: u64,
+    cpu_seconds: f64,
+    collisions: u64,
+    /// Per interval, `[F_x, F_y]` on every intruder (T_0/r).
+    forces: Vec<Vec<[f64; 2]>>,
+    names: Vec<String>,
 }
 
 fn write_structure(path: &Path, results: &Results) -> anyhow::Result<()> {

@@ -22,6 +22,7 @@ pub fn register_fonts() {
 }
 
 pub mod colour;
+pub mod distribution;
 pub mod heatmap;
 pub mod lines;
 pub mod vector_field;

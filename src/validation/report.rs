@@ -691,6 +691,27 @@ pub fn write_report(
         structure_figure(report, &structure_png)?;
         files.push(structure_png.clone());
     }
+    // Per point with intruders: the distribution of the per-interval forces, from the interval logs.
+    let folder = super::run::RunFolder::new(dir, 0.0);
+    let mut distributions = Vec::new();
+    for p in &outcome.points {
+        let Some((names, forces)) = folder.interval_forces(&p.label)? else {
+            continue;
+        };
+        if names.is_empty() || forces.iter().any(|f| f.len() < 2) {
+            continue;
+        }
+        let file = format!("distribution-{}.png", p.label);
+        let caption = format!("phi = {}, {} logged intervals", p.phi, forces[0].len());
+        crate::plot::distribution::draw_force_distribution(
+            &dir.join(&file),
+            &names,
+            &forces,
+            &caption,
+        )?;
+        files.push(dir.join(&file));
+        distributions.push((p.label.clone(), file));
+    }
     let json = dir.join("report.json");
     let body = serde_json::json!({
         "provenance": provenance,
@@ -705,8 +726,18 @@ pub fn write_report(
     .map_err(|e| Error::io(&json, e))?;
     files.push(json);
     let md = dir.join("report.md");
-    std::fs::write(&md, markdown(plan, outcome, report, provenance))
-        .map_err(|e| Error::io(&md, e))?;
+    let mut text = markdown(plan, outcome, report, provenance);
+    if !distributions.is_empty() {
+        text.push_str(
+            "\n## Per-interval force distributions\n\nHistograms of the per-interval F_x and F_y on each intruder \
+             with their Gaussian fits, from the interval logs in `points/` (all replicas; an interrupted point's logs \
+             may hold intervals past its last checkpoint).\n\n",
+        );
+        for (label, file) in &distributions {
+            let _ = writeln!(text, "![{label}]({file})\n");
+        }
+    }
+    std::fs::write(&md, text).map_err(|e| Error::io(&md, e))?;
     files.push(md);
     Ok(files)
 }

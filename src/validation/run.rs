@@ -278,6 +278,73 @@ impl RunFolder {
     }
 
     /// Open the interval CSV of every replica of `label`, rewritten from the records the replicas hold.
+    /// The per-interval forces logged for point `label`, all replicas in order: the intruder names and, per
+    /// intruder, the `[F_x, F_y]` series (T_0/r). `None` if the point has no interval logs.
+    ///
+    /// # Errors
+    /// A log that cannot be read or parsed.
+    pub fn interval_forces(&self, label: &str) -> Result<Option<IntervalForces>> {
+        let dir = self.point_dir(label);
+        let mut logs: Vec<(usize, PathBuf)> = match std::fs::read_dir(&dir) {
+            Ok(entries) => entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter_map(|path| {
+                    let name = path.file_name()?.to_str()?;
+                    let k = name.strip_prefix("replica-")?.strip_suffix(".csv")?;
+                    Some((k.parse().ok()?, path.clone()))
+                })
+                .collect(),
+            Err(_) => return Ok(None),
+        };
+        if logs.is_empty() {
+            return Ok(None);
+        }
+        logs.sort();
+        let mut names: Vec<String> = Vec::new();
+        let mut forces: Vec<Vec<[f64; 2]>> = Vec::new();
+        for (_, path) in logs {
+            let mut reader = csv::ReaderBuilder::new()
+                .comment(Some(b'#'))
+                .from_path(&path)
+                .map_err(|e| data_error(&path, e.to_string()))?;
+            let header = reader
+                .headers()
+                .map_err(|e| data_error(&path, e.to_string()))?
+                .clone();
+            let columns: Vec<(String, usize, usize)> = header
+                .iter()
+                .enumerate()
+                .filter_map(|(i, h)| {
+                    let name = h.strip_prefix("F_x_")?;
+                    let j = header.iter().position(|g| g == format!("F_y_{name}"))?;
+                    Some((name.to_string(), i, j))
+                })
+                .collect();
+            let these: Vec<String> = columns.iter().map(|c| c.0.clone()).collect();
+            if names.is_empty() {
+                names = these;
+                forces = vec![Vec::new(); names.len()];
+            } else if these != names {
+                return Err(data_error(
+                    &path,
+                    format!("intruders {these:?} differ from the other replicas' {names:?}"),
+                ));
+            }
+            for row in reader.records() {
+                let row = row.map_err(|e| data_error(&path, e.to_string()))?;
+                for (k, (_, i, j)) in columns.iter().enumerate() {
+                    let value = |c: usize| -> Result<f64> {
+                        row.get(c)
+                            .and_then(|v| v.parse::<f64>().ok())
+                            .ok_or_else(|| data_error(&path, format!("bad force in row {row:?}")))
+                    };
+                    forces[k].push([value(*i)?, value(*j)?]);
+                }
+            }
+        }
+        Ok(Some((names, forces)))
+    }
+
     fn open_logs(&self, label: &str, sims: &[Simulation]) -> Result<Vec<IntervalLog>> {
         let dir = self.point_dir(label);
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
@@ -287,6 +354,16 @@ impl RunFolder {
             .collect()
     }
 }
+
+fn data_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::DataFile {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Intruder names and, per intruder, the per-interval `[F_x, F_y]` series (T_0/r).
+pub type IntervalForces = (Vec<String>, Vec<Vec<[f64; 2]>>);
 
 /// The per-interval CSV of one replica, appended as intervals are measured.
 struct IntervalLog {
@@ -566,4 +643,45 @@ pub fn run_plan(
         points: outcomes,
         wall_seconds: started.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interval_logs_are_read_back_per_intruder_and_a_bad_row_is_named() {
+        let dir = std::env::temp_dir().join(format!("gc-logs-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let folder = RunFolder::new(&dir, 0.0);
+        assert!(folder.interval_forces("p").unwrap().is_none());
+        let point = folder.point_dir("p");
+        std::fs::create_dir_all(&point).unwrap();
+        let header = "interval,F_x_A,F_y_A,F_x_B,F_y_B,T_s_over_T_0";
+        std::fs::write(
+            point.join("replica-1.csv"),
+            format!("# second\n{header}\n0,5,6,7,8,1\n"),
+        )
+        .unwrap();
+        std::fs::write(
+            point.join("replica-0.csv"),
+            format!("# first\n{header}\n0,1,2,3,4,1\n1,-1,-2,-3,-4,1\n"),
+        )
+        .unwrap();
+        let (names, forces) = folder.interval_forces("p").unwrap().unwrap();
+        assert_eq!(names, ["A", "B"]);
+        assert_eq!(forces[0], [[1.0, 2.0], [-1.0, -2.0], [5.0, 6.0]]);
+        assert_eq!(forces[1], [[3.0, 4.0], [-3.0, -4.0], [7.0, 8.0]]);
+        std::fs::write(
+            point.join("replica-2.csv"),
+            format!("{header}\n0,x,2,3,4,1\n"),
+        )
+        .unwrap();
+        let e = folder.interval_forces("p").unwrap_err().to_string();
+        assert!(
+            e.contains("replica-2.csv") && e.contains("bad force"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

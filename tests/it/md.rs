@@ -388,6 +388,9 @@ fn command_refuses_existing_folder_and_resumes_bitwise() {
         run_cli(&a)
     };
     assert!(run(&straight, "3", &[]).status.success());
+    // The per-interval force distribution of both intruders is drawn.
+    let figure = std::fs::metadata(straight.join("force-distribution.png")).unwrap();
+    assert!(figure.len() > 1000, "{} bytes", figure.len());
     let again = run(&straight, "3", &[]);
     assert!(!again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));

@@ -48,6 +48,8 @@ fn quick_validation_writes_a_report_with_verdicts() {
         "sigma",
         "## Structure factors",
         "triple-x",
+        "## Per-interval force distributions",
+        "(distribution-pair-0.24.png)",
     ] {
         assert!(report.contains(needle), "report lacks {needle}:\n{report}");
     }
@@ -68,6 +70,8 @@ fn quick_validation_writes_a_report_with_verdicts() {
         "report.json",
         "points/pair-0.24.json",
         "structure-phi0.24.csv",
+        "distribution-pair-0.24.png",
+        "points/pair-0.24/replica-0.csv",
     ] {
         assert!(out.join(f).exists(), "missing {f}");
     }
