@@ -221,8 +221,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "phi = {}, alpha = {}, {} intervals of tau = {}",
             results.packing_fraction, results.restitution, results.intervals, results.tau
         );
-        crate::plot::distribution::draw_force_distribution(&figure, &names, &forces, &caption)
-            .with_context(|| format!("cannot draw {}", figure.display()))?;
+        // Everything measured is written already: a figure that cannot be drawn is a warning, not a failure.
+        if let Err(e) =
+            crate::plot::distribution::draw_force_distribution(&figure, &names, &forces, &caption)
+        {
+            eprintln!("warning: {} not drawn: {e}", figure.display());
+        }
     }
     print_summary(&results, &summary, &out);
     Ok(())

@@ -695,22 +695,32 @@ pub fn write_report(
     let folder = super::run::RunFolder::new(dir, 0.0);
     let mut distributions = Vec::new();
     for p in &outcome.points {
-        let Some((names, forces)) = folder.interval_forces(&p.label)? else {
-            continue;
+        let (names, forces) = match folder.interval_forces(&p.label) {
+            Ok(Some(logged)) => logged,
+            Ok(None) => continue,
+            Err(e) => {
+                distributions.push((p.label.clone(), Err(e.to_string())));
+                continue;
+            }
         };
         if names.is_empty() || forces.iter().any(|f| f.len() < 2) {
             continue;
         }
         let file = format!("distribution-{}.png", p.label);
         let caption = format!("phi = {}, {} logged intervals", p.phi, forces[0].len());
-        crate::plot::distribution::draw_force_distribution(
+        // A figure that cannot be drawn is noted in the report; it does not stop the report.
+        match crate::plot::distribution::draw_force_distribution(
             &dir.join(&file),
             &names,
             &forces,
             &caption,
-        )?;
-        files.push(dir.join(&file));
-        distributions.push((p.label.clone(), file));
+        ) {
+            Ok(()) => {
+                files.push(dir.join(&file));
+                distributions.push((p.label.clone(), Ok(file)));
+            }
+            Err(e) => distributions.push((p.label.clone(), Err(e.to_string()))),
+        }
     }
     let json = dir.join("report.json");
     let body = serde_json::json!({
@@ -734,7 +744,10 @@ pub fn write_report(
              may hold intervals past its last checkpoint).\n\n",
         );
         for (label, file) in &distributions {
-            let _ = writeln!(text, "![{label}]({file})\n");
+            let _ = match file {
+                Ok(file) => writeln!(text, "![{label}]({file})\n"),
+                Err(e) => writeln!(text, "* {label}: not drawn ({e})\n"),
+            };
         }
     }
     std::fs::write(&md, text).map_err(|e| Error::io(&md, e))?;

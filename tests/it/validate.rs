@@ -98,6 +98,21 @@ fn quick_validation_writes_a_report_with_verdicts() {
     let o = run_cli(&["validate", "--resume", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(rows(&out.join("forces.csv")), before);
+    // A damaged interval log costs its figure only: the rebuilt report says so and keeps the tables.
+    std::fs::write(
+        out.join("points/pair-0.24/replica-0.csv"),
+        "interval,F_x_A,F_y_A\n0,oops,1\n",
+    )
+    .unwrap();
+    let o = run_cli(&["validate", "--rebuild", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("* pair-0.24: not drawn (data file "),
+        "{report}"
+    );
+    assert!(report.contains("## Pair force against phi"), "{report}");
+    assert_eq!(rows(&out.join("forces.csv")), before);
     // A folder that is not a run folder is refused, naming what is missing.
     let o = run_cli(&["validate", "--resume", out.join("points").to_str().unwrap()]);
     assert!(!o.status.success());
