@@ -56,6 +56,11 @@ pub struct IntervalRecord {
 }
 
 impl IntervalRecord {
+    /// The CSV column names of the force `[F_x, F_y]` on the intruder named `name`.
+    pub fn force_columns(name: &str) -> [String; 2] {
+        [format!("F_x_{name}"), format!("F_y_{name}")]
+    }
+
     /// The CSV header of [`IntervalRecord::csv_row`] for intruders named `names`.
     pub fn csv_header(names: &[String]) -> String {
         let mut cols = vec![
@@ -65,8 +70,7 @@ impl IntervalRecord {
             "collisions".into(),
         ];
         for n in names {
-            cols.push(format!("F_x_{n}"));
-            cols.push(format!("F_y_{n}"));
+            cols.extend(Self::force_columns(n));
         }
         cols.extend([
             "T_s_over_T_0".into(),

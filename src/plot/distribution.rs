@@ -45,9 +45,14 @@ fn steps(histogram: &[(f64, f64)], width: f64) -> Vec<(f64, f64)> {
     points
 }
 
+/// The largest value of a Gaussian density of standard deviation `sigma`.
+fn gaussian_peak(sigma: f64) -> f64 {
+    1.0 / (sigma * (2.0 * std::f64::consts::PI).sqrt())
+}
+
 /// The Gaussian density of mean `mean` and standard deviation `sigma` at `n` points over `[lower, upper]`.
 fn gaussian(mean: f64, sigma: f64, lower: f64, upper: f64, n: usize) -> Vec<(f64, f64)> {
-    let norm = 1.0 / (sigma * (2.0 * std::f64::consts::PI).sqrt());
+    let norm = gaussian_peak(sigma);
     (0..n)
         .map(|k| {
             let x = lower + (upper - lower) * k as f64 / (n - 1) as f64;
@@ -118,7 +123,7 @@ pub fn draw_force_distribution(
                 .iter()
                 .map(|p| p.1)
                 .fold(peak, f64::max)
-                .max(1.0 / (stats.sigma * (2.0 * std::f64::consts::PI).sqrt()));
+                .max(gaussian_peak(stats.sigma));
             panel = panel
                 .with_series(Series::new(
                     format!("{component}: {n} intervals"),

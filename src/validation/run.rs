@@ -315,8 +315,10 @@ impl RunFolder {
                 .iter()
                 .enumerate()
                 .filter_map(|(i, h)| {
+                    // A column `F_x_<name>` whose pair `F_y_<name>` is also there (the record's own naming).
                     let name = h.strip_prefix("F_x_")?;
-                    let j = header.iter().position(|g| g == format!("F_y_{name}"))?;
+                    let [_, y] = IntervalRecord::force_columns(name);
+                    let j = header.iter().position(|g| g == y)?;
                     Some((name.to_string(), i, j))
                 })
                 .collect();
