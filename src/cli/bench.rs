@@ -4,8 +4,12 @@
 //! per disk per Enskog collision time, per-disk schedule) at phi = 0.24 and 0.66, then a scaling series at
 //! phi = 0.66 with the same intruder pair and the box side scaled so that N = 1000 ... 100000. Each system is
 //! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
-//! run time from /proc/thread-self/schedstat (nanoseconds; else utime + stime from /proc/thread-self/stat, clock
-//! ticks of 1/100 s); on systems without either, wall time.
+//! run time from /proc/thread-self/schedstat (in nanoseconds, but the kernel advances it at scheduler ticks, 4 ms
+//! on the project machines: below 1 % of the 0.2-80 s timed spans; else utime + stime from
+//! /proc/thread-self/stat, clock ticks of 1/100 s); on systems without either, wall time. Before the rows, the
+//! dependent-load latency of the machine's memory at five working-set sizes is printed on standard error
+//! ([`memory_latency_profile`]): machines of one kind run the same binary 2-3x apart, and the profile says how
+//! the machine of a row serves the engine's working set (about 0.9 MB at N = 3008, 1.9 MB at N = 8271).
 
 use crate::md::scheduler::QueueKind;
 use crate::md::{KickSchedule, MdSettings, Simulation};
@@ -45,6 +49,9 @@ pub struct Args {
     /// Print the event counts to stderr.
     #[arg(long)]
     pub verbose: bool,
+    /// Skip the memory-latency profile of the machine printed before the rows (about one second).
+    #[arg(long)]
+    pub no_memory_profile: bool,
 }
 
 /// CPU seconds used by this thread so far: the scheduler's run time in nanoseconds from
@@ -165,6 +172,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .unwrap_or_default(),
         args.kick_rate
     );
+    if !args.no_memory_profile {
+        eprintln!("{}", memory_profile_line(&memory_latency_profile()));
+    }
     println!("n,phi,alpha,collisions,cpu_seconds,collisions_per_cpu_second");
     let mut rates: Vec<(usize, f64, f64)> = Vec::new();
     for (phi, l) in systems {
@@ -231,6 +241,76 @@ pub fn bar_summary(rates: &[(usize, f64, f64)]) -> Vec<String> {
     lines
 }
 
+/// Working-set sizes of the memory-latency profile (bytes): within the first-level cache, the second level, the reference
+/// systems' working set (1-4 MB), and main memory.
+pub const PROFILE_SIZES: [usize; 5] = [16 << 10, 256 << 10, 1 << 20, 4 << 20, 64 << 20];
+
+/// Nanoseconds per dependent load in a random cyclic chain of 64-byte lines spread over `bytes` of memory
+/// (each load's address is the value of the previous one, so no two overlap): the latency an event of the engine
+/// pays for each cache line it has to fetch from a working set of that size. `loads` loads are timed, after one
+/// untimed pass through the chain; the fastest of three timed passes counts.
+pub fn dependent_load_latency(bytes: usize, loads: usize) -> f64 {
+    use rand::{RngExt, SeedableRng};
+    const STRIDE: usize = 16; // u32 per 64-byte line
+    let lines = (bytes / 64).max(2);
+    // Sattolo's algorithm: a uniformly random permutation with one cycle through all lines.
+    let mut order: Vec<u32> = (0..lines as u32).collect();
+    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(1);
+    for i in (1..lines).rev() {
+        let j = rng.random_range(0..i);
+        order.swap(i, j);
+    }
+    let mut chain = vec![0u32; lines * STRIDE];
+    for k in 0..lines {
+        chain[order[k] as usize * STRIDE] = order[(k + 1) % lines] * STRIDE as u32;
+    }
+    let mut at = 0u32;
+    for _ in 0..lines {
+        at = chain[at as usize];
+    }
+    // Wall time, the fastest of three passes: the thread's CPU time advances in scheduler ticks (4 ms here),
+    // too coarse for a pass of a few milliseconds, and the fastest pass is the least disturbed by other work.
+    let mut seconds = f64::INFINITY;
+    for _ in 0..3 {
+        let wall = std::time::Instant::now();
+        for _ in 0..loads {
+            at = chain[at as usize];
+        }
+        std::hint::black_box(at);
+        seconds = seconds.min(wall.elapsed().as_secs_f64());
+    }
+    seconds * 1e9 / loads as f64
+}
+
+/// The dependent-load latency (ns) at each of [`PROFILE_SIZES`]. Machines of one kind differ by a factor of
+/// 2-3 in collisions per CPU-second for the same binary; this profile says how the machine a row was measured
+/// on serves a working set of each size.
+pub fn memory_latency_profile() -> Vec<(usize, f64)> {
+    PROFILE_SIZES
+        .iter()
+        .map(|&bytes| (bytes, dependent_load_latency(bytes, 1_000_000)))
+        .collect()
+}
+
+/// The comment line of a memory-latency profile.
+pub fn memory_profile_line(profile: &[(usize, f64)]) -> String {
+    let parts: Vec<String> = profile
+        .iter()
+        .map(|&(bytes, ns)| {
+            let size = if bytes >= 1 << 20 {
+                format!("{} MB", bytes >> 20)
+            } else {
+                format!("{} KB", bytes >> 10)
+            };
+            format!("{size} {ns:.1} ns")
+        })
+        .collect();
+    format!(
+        "# memory: latency of a dependent load from a random working set of {}",
+        parts.join(", ")
+    )
+}
+
 /// The processor's model name from /proc/cpuinfo.
 fn cpu_model() -> Option<String> {
     let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
@@ -272,5 +352,16 @@ mod tests {
             lines[1]
         );
         assert!(bar_summary(&[(1000, 0.66, 1.0)]).is_empty());
+    }
+
+    #[test]
+    fn memory_latency_is_positive_and_named_per_size() {
+        let small = dependent_load_latency(32 << 10, 200_000);
+        assert!(small.is_finite() && small > 0.0 && small < 1e3, "{small}");
+        let line = memory_profile_line(&[(32 << 10, 2.25), (4 << 20, 118.04)]);
+        assert_eq!(
+            line,
+            "# memory: latency of a dependent load from a random working set of 32 KB 2.2 ns, 4 MB 118.0 ns"
+        );
     }
 }
