@@ -98,7 +98,7 @@ fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
         points,
         wall_seconds,
     };
-    let report = build_report(&plan, &outcome)?;
+    let report = build_report(&plan, &outcome, &plan.reference_pairs()?)?;
     let provenance = Provenance {
         command: std::fs::read_to_string(dir.join("command"))
             .unwrap_or_default()
@@ -175,6 +175,8 @@ fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf)> {
         plan.seed = s;
     }
     plan.validate()?;
+    // A bad pair_reference is refused now, not when the report is written after the run.
+    plan.reference_pairs()?;
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from(match mode {
             Mode::Quick => "data/validation/quick",
@@ -218,6 +220,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(dir) => {
             let (plan, mode) = saved_plan(dir)?;
             plan.validate()?;
+            plan.reference_pairs()?;
             eprintln!("validate: continuing the run in {}", dir.display());
             let before = std::fs::read_to_string(dir.join("command")).unwrap_or_default();
             let command = format!(
@@ -283,7 +286,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let report = build_report(&plan, &outcome)?;
+    let report = build_report(&plan, &outcome, &plan.reference_pairs()?)?;
     let provenance = Provenance {
         command,
         commit: commit(),

@@ -18,5 +18,5 @@ pub mod plan;
 pub mod report;
 pub mod run;
 
-pub use plan::{Mode, ValidationPlan};
+pub use plan::{Mode, ReferencePair, ValidationPlan};
 pub use run::{run_plan, PointOutcome, RunFolder, StopCause, ValidationOutcome};

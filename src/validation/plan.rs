@@ -1,6 +1,7 @@
 //! The validation plan: which state points and configurations, how long, how many replicas. Readable from TOML
 //! (`grancasimir validate --plan FILE.toml`); every key has a default.
 
+use super::run::{PointOutcome, RunFolder};
 use crate::error::{Error, Result};
 use crate::geometry::{Configuration, Intruder};
 use crate::md::{KickSchedule, MdSettings};
@@ -64,6 +65,12 @@ pub struct ValidationPlan {
     pub kick_rate: f64,
     /// Kick schedule, `per-disk` or `global` (`md` key `schedule`).
     pub schedule: KickSchedule,
+    /// Earlier validation folders (paths from the folder the command runs in) whose finished pair points give
+    /// the MD pair forces the triples are compared with, where this plan has no pair point of that packing
+    /// fraction and distance: one long pair run serves later triple runs, and a pair run at the distance of C
+    /// (`triple_distances[1]`, its plan's `distance`) completes the additive sum of the x triple. Their plans must
+    /// have the same `alpha`, `box_side`, `radius`, `tau`, `kick_rate` and `schedule`.
+    pub pair_references: Vec<String>,
 }
 
 impl Default for ValidationPlan {
@@ -88,8 +95,20 @@ impl Default for ValidationPlan {
             checkpoint_minutes: 2.0,
             kick_rate: 1.0,
             schedule: KickSchedule::PerDisk,
+            pair_references: Vec::new(),
         }
     }
+}
+
+/// A finished pair point of an earlier validation (plan key `pair_references`).
+#[derive(Debug, Clone)]
+pub struct ReferencePair {
+    /// Centre distance of the pair (its plan's `distance`, r).
+    pub distance: f64,
+    /// The folder, as named in the plan.
+    pub folder: String,
+    /// The point.
+    pub outcome: PointOutcome,
 }
 
 /// What kind of configuration a point runs.
@@ -177,6 +196,82 @@ impl ValidationPlan {
             return Err(Error::invalid("pair_phis", "the plan has no points"));
         }
         Ok(())
+    }
+
+    /// The finished pair points of the [`pair_references`](Self::pair_references) folders, each with the
+    /// centre distance of its plan (none if the list is empty).
+    ///
+    /// # Errors
+    /// A folder without a readable `plan.toml`, a plan that differs in a key that changes the pair force (named,
+    /// with both values), a folder without finished pair points, or an unreadable point file.
+    pub fn reference_pairs(&self) -> Result<Vec<ReferencePair>> {
+        let mut pairs = Vec::new();
+        for folder_name in &self.pair_references {
+            let dir = Path::new(folder_name);
+            let plan_path = dir.join("plan.toml");
+            if !plan_path.is_file() {
+                return Err(Error::invalid(
+                    "pair_references",
+                    format!(
+                        "{}: not a validation folder (it has no plan.toml)",
+                        dir.display()
+                    ),
+                ));
+            }
+            let other = ValidationPlan::load(&plan_path)?;
+            let same = |key: &str, a: String, b: String| -> Result<()> {
+                if a == b {
+                    Ok(())
+                } else {
+                    Err(Error::invalid(
+                        "pair_references",
+                        format!(
+                            "{}: its plan has {key} = {b}, this plan {key} = {a}; pair forces are only comparable \
+                             for the same value",
+                            dir.display()
+                        ),
+                    ))
+                }
+            };
+            same("alpha", self.alpha.to_string(), other.alpha.to_string())?;
+            same(
+                "box_side",
+                self.box_side.to_string(),
+                other.box_side.to_string(),
+            )?;
+            same("radius", self.radius.to_string(), other.radius.to_string())?;
+            same("tau", self.tau.to_string(), other.tau.to_string())?;
+            same(
+                "kick_rate",
+                self.kick_rate.to_string(),
+                other.kick_rate.to_string(),
+            )?;
+            same(
+                "schedule",
+                format!("{:?}", self.schedule),
+                format!("{:?}", other.schedule),
+            )?;
+            let folder = RunFolder::new(dir, 0.0);
+            let before = pairs.len();
+            for p in other.points()? {
+                if p.kind == PointKind::Pair {
+                    if let Some(outcome) = folder.load_finished(&p.label)? {
+                        pairs.push(ReferencePair {
+                            distance: other.distance,
+                            folder: folder_name.clone(),
+                            outcome,
+                        });
+                    }
+                }
+            }
+            if pairs.len() == before {
+                return Err(Error::invalid(
+                    "pair_references",
+                    format!("{}: the folder has no finished pair point", dir.display()),
+                ));
+            }
+        }
+        Ok(pairs)
     }
 
     /// The MD settings of a point (`structure`: whether it samples the structure factors).

@@ -1,7 +1,7 @@
 //! The theory side of a validation and the report: comparisons per point with verdicts, CSV tables, figures and
 //! a Markdown report with them embedded.
 
-use super::plan::{PointKind, ValidationPlan};
+use super::plan::{PointKind, ReferencePair, ValidationPlan};
 use super::run::{PointOutcome, ValidationOutcome};
 use crate::error::{Error, Result};
 use crate::md::{KickSchedule, SeriesStatistics};
@@ -118,6 +118,9 @@ pub struct TripleComparison {
     pub theory_full: [f64; 2],
     /// Theory vector sum of the pair forces.
     pub theory_pair_sum: [f64; 2],
+    /// Where the MD pair forces came from: `this run` or a `pair_references` folder, with the point and its
+    /// intervals.
+    pub pair_source: String,
     /// Plain-language reading.
     pub reading: String,
 }
@@ -318,10 +321,29 @@ pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Optio
     }))
 }
 
+/// An MD pair force with where it came from.
+type SourcedPair<'a> = (&'a PointOutcome, String);
+
+/// The MD pair force `(mean, standard error)` of a sourced pair (NaN if it has none), and the source's words.
+fn sourced_force(pair: &Option<SourcedPair<'_>>, what: &str) -> ((f64, f64), String) {
+    match pair {
+        Some((p, source)) => (
+            p.pair_force
+                .map_or((f64::NAN, f64::NAN), |s| (s.mean, s.standard_error)),
+            format!(
+                "{what} from {source} ({}, {} intervals)",
+                p.label, p.intervals
+            ),
+        ),
+        None => ((f64::NAN, f64::NAN), format!("{what}: none at this phi")),
+    }
+}
+
 fn compare_triple(
     plan: &ValidationPlan,
     triple: &PointOutcome,
-    pair: Option<&PointOutcome>,
+    ab: Option<SourcedPair<'_>>,
+    ac: Option<SourcedPair<'_>>,
 ) -> Result<TripleComparison> {
     let configuration = match triple.kind {
         PointKind::TripleY | PointKind::TripleX => {
@@ -336,13 +358,11 @@ fn compare_triple(
     let table = PressureTable::new(&fluid, configuration.box_side())?;
     let theory = nonadditivity(&table, &configuration, 0)?;
     let t = triple.temperature_ratio.mean;
-    // MD pair sum from the pair run: on A, the AB pair gives (-F_AB, 0); the AD pair (D above A) by symmetry
-    // (0, -F_AB); the AC pair (C at distance 70 on the far side) is not simulated: for the x triple we compare
-    // F_A,BC with F_AB itself, as SSW12 do.
-    let (f, se) = pair
-        .and_then(|p| p.pair_force)
-        .map_or((f64::NAN, f64::NAN), |s| (s.mean, s.standard_error));
-    let (md_pair_sum, reading) = match triple.kind {
+    let ((f, se), ab_source) = sourced_force(&ab, "F_AB");
+    // MD pair sum from the pair runs: on A, the AB pair gives (-F_AB, 0); the AD pair (D above A at the same
+    // distance) by symmetry (0, -F_AB); the AC pair (C on the far side of A) gives (+F_AC, 0) when a run at
+    // C's distance is at hand, else the x triple is compared with F_AB alone, as SSW12 do.
+    let (md_pair_sum, pair_source, reading) = match triple.kind {
         PointKind::TripleY => {
             let full = [triple.forces[0].force_x, triple.forces[0].force_y];
             let dx = full[0].mean - -f;
@@ -351,40 +371,64 @@ fn compare_triple(
             let sy = full[1].standard_error.hypot(se);
             (
                 [(-f, se), (-f, se)],
+                ab_source,
                 format!(
                     "F_A,BD - (F_AB + F_AD): x {:+.4} +- {:.4}, y {:+.4} +- {:.4} T_0/r ({:.1} and {:.1} sigma); theory \
-                     difference ({:+.5}, {:+.5})",
+                     difference at T_s ({:+.5}, {:+.5})",
                     dx,
                     sx,
                     dy,
                     sy,
                     dx.abs() / sx,
                     dy.abs() / sy,
-                    theory.full[0] - theory.pair_sum[0],
-                    theory.full[1] - theory.pair_sum[1]
+                    (theory.full[0] - theory.pair_sum[0]) * t,
+                    (theory.full[1] - theory.pair_sum[1]) * t
                 ),
             )
         }
         _ => {
             let full_x = triple.forces[0].force_x;
             // Paper convention along AB: F_A,BC = -f_x(A).
-            let d = -full_x.mean - f;
-            let s = full_x.standard_error.hypot(se);
-            (
-                [(-f, se), (0.0, 0.0)],
-                format!(
-                    "F_A,BC = {:+.4} +- {:.4} against F_AB = {:+.4} +- {:.4} T_0/r: difference {:+.4} ({:.1} sigma); \
-                     theory F_A,BC = {:+.5} against F_AB = {:+.5}",
-                    -full_x.mean,
-                    full_x.standard_error,
-                    f,
-                    se,
-                    d,
-                    d.abs() / s,
-                    -theory.full[0],
-                    -theory.pairs[0].force[0]
-                ),
-            )
+            let (a, sa) = (-full_x.mean, full_x.standard_error);
+            // The ratio x / y with its first-order error (independent runs).
+            let ratio =
+                |x: f64, sx: f64, y: f64, sy: f64| (x / y, (x / y).abs() * (sx / x).hypot(sy / y));
+            let (r, sr) = ratio(a, sa, f, se);
+            let (theory_a, theory_ab) = (-theory.full[0] * t, -theory.pairs[0].force[0] * t);
+            let theory_sum = -theory.pair_sum[0] * t;
+            let mut reading = format!(
+                "F_A,BC = {a:+.4} +- {sa:.4} against F_AB = {f:+.4} +- {se:.4} T_0/r: difference {:+.4} ({:.1} sigma), \
+                 ratio F_A,BC / F_AB = {r:.2} +- {sr:.2}; theory at T_s F_A,BC = {theory_a:+.5} against F_AB = \
+                 {theory_ab:+.5} (ratio {:.2}) and F_AB - F_AC = {theory_sum:+.5} (ratio {:.2})",
+                a - f,
+                (a - f).abs() / sa.hypot(se),
+                theory_a / theory_ab,
+                theory_a / theory_sum
+            );
+            let ((g, sg), ac_source) = sourced_force(&ac, "F_AC");
+            let (sum, s_sum) = (f - g, se.hypot(sg));
+            if ac.is_some() {
+                let (q, sq) = ratio(a, sa, sum, s_sum);
+                let _ = write!(
+                    reading,
+                    "; MD additive sum F_AB - F_AC = {sum:+.4} +- {s_sum:.4} (F_AC = {g:+.4} +- {sg:.4}): F_A,BC - \
+                     (F_AB - F_AC) = {:+.4} +- {:.4} ({:.1} sigma), ratio {q:.2} +- {sq:.2}",
+                    a - sum,
+                    sa.hypot(s_sum),
+                    (a - sum).abs() / sa.hypot(s_sum)
+                );
+            }
+            let source = if ac.is_some() {
+                format!("{ab_source}; {ac_source}")
+            } else {
+                ab_source
+            };
+            let md_sum_x = if ac.is_some() {
+                (-sum, s_sum)
+            } else {
+                (-f, se)
+            };
+            ([md_sum_x, (0.0, 0.0)], source, reading)
         }
     };
     Ok(TripleComparison {
@@ -394,17 +438,21 @@ fn compare_triple(
         md_pair_sum,
         theory_full: [theory.full[0] * t, theory.full[1] * t],
         theory_pair_sum: [theory.pair_sum[0] * t, theory.pair_sum[1] * t],
+        pair_source,
         reading,
     })
 }
 
-/// Build the comparisons of a finished (or partial) validation.
+/// Build the comparisons of a finished (or partial) validation. A triple is compared with the pair point of
+/// this run at its phi, else with one of `reference_pairs` (the plan's `pair_references` folders,
+/// [`ValidationPlan::reference_pairs`]); the x triple also with a pair at the distance of C if one is there.
 ///
 /// # Errors
 /// An invalid state point or geometry in the plan.
 pub fn build_report(
     plan: &ValidationPlan,
     outcome: &ValidationOutcome,
+    reference_pairs: &[ReferencePair],
 ) -> Result<ValidationReport> {
     let mut pairs = Vec::new();
     let mut structure = Vec::new();
@@ -422,11 +470,27 @@ pub fn build_report(
         .iter()
         .filter(|p| matches!(p.kind, PointKind::TripleX | PointKind::TripleY))
     {
-        let pair = outcome
-            .points
-            .iter()
-            .find(|q| q.kind == PointKind::Pair && (q.phi - p.phi).abs() < 1e-12);
-        triples.push(compare_triple(plan, p, pair)?);
+        // The pair of this packing fraction at `distance`: this run's own (at the plan's distance), else a
+        // reference folder's.
+        let find = |distance: f64| -> Option<SourcedPair<'_>> {
+            let same_phi =
+                |q: &PointOutcome| q.kind == PointKind::Pair && (q.phi - p.phi).abs() < 1e-12;
+            let own = (distance == plan.distance)
+                .then(|| outcome.points.iter().find(|q| same_phi(q)))
+                .flatten()
+                .map(|q| (q, "this run".to_string()));
+            own.or_else(|| {
+                reference_pairs
+                    .iter()
+                    .find(|r| r.distance == distance && same_phi(&r.outcome))
+                    .map(|r| (&r.outcome, r.folder.clone()))
+            })
+        };
+        let ac = match p.kind {
+            PointKind::TripleX => find(plan.triple_distances[1]),
+            _ => None,
+        };
+        triples.push(compare_triple(plan, p, find(plan.distance), ac)?);
     }
     pairs.sort_by(|a, b| a.phi.total_cmp(&b.phi));
     let md_phi_c = pairs.windows(2).find_map(|w| {
@@ -681,6 +745,53 @@ pub fn write_report(
         write_csv(&path, &h, &columns, rows)?;
         files.push(path);
     }
+    if !report.triples.is_empty() {
+        let path = dir.join("triples.csv");
+        let columns = [
+            "label",
+            "phi",
+            "md_f_a_x",
+            "md_f_a_x_stderr",
+            "md_f_a_y",
+            "md_f_a_y_stderr",
+            "md_pair_sum_x",
+            "md_pair_sum_x_stderr",
+            "md_pair_sum_y",
+            "md_pair_sum_y_stderr",
+            "theory_f_a_x_ts",
+            "theory_f_a_y_ts",
+            "theory_pair_sum_x_ts",
+            "theory_pair_sum_y_ts",
+            "pair_source",
+        ];
+        let rows = report
+            .triples
+            .iter()
+            .map(|t| {
+                let mut r = vec![t.label.clone(), t.phi.to_string()];
+                for m in &t.md_full {
+                    r.extend([m.mean.to_string(), m.standard_error.to_string()]);
+                }
+                for (v, e) in t.md_pair_sum {
+                    r.extend([v.to_string(), e.to_string()]);
+                }
+                r.extend(t.theory_full.iter().map(|v| v.to_string()));
+                r.extend(t.theory_pair_sum.iter().map(|v| v.to_string()));
+                // The source names a folder and a count; keep it one CSV field.
+                r.push(t.pair_source.replace(',', ";"));
+                r
+            })
+            .collect();
+        let mut h = header.clone();
+        h.push(
+            "force on intruder A in the triple (x, y) and the vector sum of the MD pair forces on A (for the x triple \
+             the A-B pair plus the A-C pair if a run at C's distance is given, else the A-B pair alone, as SSW12 \
+             compare); theory at T_s, default model"
+                .to_string(),
+        );
+        write_csv(&path, &h, &columns, rows)?;
+        files.push(path);
+    }
     let force_png = dir.join("force-vs-phi.png");
     if !report.pairs.is_empty() {
         force_figure(plan, report, &force_png)?;
@@ -916,14 +1027,15 @@ pub fn markdown(
         for t in &report.triples {
             let _ = writeln!(
                 s,
-                "* {} at phi = {}: MD f_A = ({:+.4} +- {:.4}, {:+.4} +- {:.4}); {}.",
+                "* {} at phi = {}: MD f_A = ({:+.4} +- {:.4}, {:+.4} +- {:.4}); {}. MD {}.",
                 t.label,
                 t.phi,
                 t.md_full[0].mean,
                 t.md_full[0].standard_error,
                 t.md_full[1].mean,
                 t.md_full[1].standard_error,
-                t.reading
+                t.reading,
+                t.pair_source
             );
         }
         let _ = writeln!(s);

@@ -243,3 +243,105 @@ fn bad_plan_key_is_named() {
     assert!(e.contains("pair_phi"), "{e}");
     let _ = std::fs::remove_dir_all(base);
 }
+
+#[test]
+fn triples_take_the_pair_forces_from_reference_folders() {
+    let base = temp_dir("pairref");
+    std::fs::create_dir_all(&base).unwrap();
+    let validate = |name: &str, text: &str| {
+        let plan = base.join(format!("{name}.toml"));
+        std::fs::write(&plan, text).unwrap();
+        run_cli(&[
+            "validate",
+            "--plan",
+            plan.to_str().unwrap(),
+            "--out",
+            base.join(name).to_str().unwrap(),
+        ])
+    };
+    let short = "quick_minutes = 0.03\ntau = 10.0\nmin_intervals = 1000000\n";
+    let pair_force = |name: &str| -> f64 {
+        let text = std::fs::read_to_string(base.join(name).join("points/pair-0.24.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["pair_force"]["mean"].as_f64().unwrap()
+    };
+    // The A-B pair (D = 30) and a pair at C's distance (70).
+    for (name, distance) in [("ab", 30.0), ("ac", 70.0)] {
+        let o = validate(
+            name,
+            &format!(
+                "pair_phis = [0.24]\nstructure_phis = []\ntriple_phis = []\ndistance = {distance}\n{short}"
+            ),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (f_ab, f_ac) = (pair_force("ab"), pair_force("ac"));
+    let folder = |name: &str| format!("{:?}", base.join(name).to_str().unwrap());
+    let triples = format!(
+        "pair_phis = []\nstructure_phis = []\ntriple_phis = [0.24]\n{short}pair_references = [{}, {}]\n",
+        folder("ab"),
+        folder("ac")
+    );
+    let o = validate("triples", &triples);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = base.join("triples");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in [
+        "MD F_AB from ",
+        "ratio F_A,BC / F_AB = ",
+        "MD additive sum F_AB - F_AC = ",
+        "F_AC from ",
+    ] {
+        assert!(report.contains(needle), "report lacks {needle}:\n{report}");
+    }
+    // triples.csv: both triples; on A the pair sum is -F_AB along x (y triple: also along y), and -F_AB + F_AC
+    // for the x triple.
+    let csv = std::fs::read_to_string(out.join("triples.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert_eq!(rows[0][..3], ["label", "phi", "md_f_a_x"]);
+    let value = |row: &[&str], k: usize| -> f64 { row[k].parse().unwrap() };
+    for row in &rows[1..] {
+        assert_eq!(row.len(), 15, "{row:?}");
+        let expected = if row[0].starts_with("triple-x") {
+            -f_ab + f_ac
+        } else {
+            assert!((value(row, 8) + f_ab).abs() < 1e-12, "{row:?}");
+            -f_ab
+        };
+        assert!((value(row, 6) - expected).abs() < 1e-12, "{row:?}");
+    }
+    // Without the pair at C's distance the x triple is compared with F_AB alone.
+    let o = validate(
+        "triples-ab",
+        &triples.replace(&format!(", {}", folder("ac")), ""),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(base.join("triples-ab/report.md")).unwrap();
+    assert!(!report.contains("MD additive sum"), "{report}");
+    // A reference run with another tau is refused before anything runs, naming the key and both values.
+    let o = validate("other", &triples.replace("tau = 10.0", "tau = 12.0"));
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("pair_references") && e.contains("tau = 10") && e.contains("tau = 12"),
+        "{e}"
+    );
+    assert!(!base.join("other").exists());
+    // A folder that is not a validation run is refused.
+    let o = validate(
+        "none",
+        &triples.replace(&folder("ab"), &format!("{:?}", base.to_str().unwrap())),
+    );
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("pair_references") && e.contains("plan.toml"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(base);
+}
