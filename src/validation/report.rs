@@ -902,72 +902,75 @@ pub fn markdown(
         },
         plan.kick_rate
     );
-    let _ = writeln!(s, "## Pair force against phi\n");
-    let _ = writeln!(
-        s,
-        "| phi | intervals | T_s/T_0 | omega/omega_E(T_s) | MD F_AB | MD sigma(F_x, A) | full | small-k | kick-T | verdict |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
-    for p in &report.pairs {
+    // A plan of triples or structure runs only has no pair section (its triples may use reference pairs).
+    if !report.pairs.is_empty() {
+        let _ = writeln!(s, "## Pair force against phi\n");
         let _ = writeln!(
             s,
-            "| {} | {} | {:.4} | {:.4} | {:+.4} +- {:.4} | {:.3} | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {} ({}) |",
-            p.phi,
-            p.intervals,
-            p.temperature_ratio,
-            p.frequency_ratio,
-            p.md.mean,
-            p.md.standard_error,
-            p.sigma_x_a,
-            p.theory[0].at_ts,
-            p.theory[0].z,
-            p.theory[1].at_ts,
-            p.theory[1].z,
-            p.theory[2].at_ts,
-            p.theory[2].z,
-            p.verdict,
-            p.stop
+            "| phi | intervals | T_s/T_0 | omega/omega_E(T_s) | MD F_AB | MD sigma(F_x, A) | full | small-k | kick-T | verdict |"
         );
-    }
-    let _ = writeln!(
-        s,
-        "\nTheory columns: value at T_s (z = (MD - theory)/stderr).\n"
-    );
-    let _ = writeln!(s, "![force against phi](force-vs-phi.png)\n");
-    let _ = writeln!(s, "## Headline numbers against SSW12\n");
-    match report.md_phi_c {
-        Some(c) => {
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        for p in &report.pairs {
             let _ = writeln!(
                 s,
-                "* MD phi_c estimate (sign change of the MD means, linear interpolation): {c:.3}; SSW12's simulation: \
-                 ~{SSW12_PHI_C}; default theory: {}. The MD estimate is only as good as the significance of the two \
-                 bracketing means (table above).",
-                report.theory_phi_c.map_or("none".into(), |v| format!("{v:.3}"))
+                "| {} | {} | {:.4} | {:.4} | {:+.4} +- {:.4} | {:.3} | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {} ({}) |",
+                p.phi,
+                p.intervals,
+                p.temperature_ratio,
+                p.frequency_ratio,
+                p.md.mean,
+                p.md.standard_error,
+                p.sigma_x_a,
+                p.theory[0].at_ts,
+                p.theory[0].z,
+                p.theory[1].at_ts,
+                p.theory[1].z,
+                p.theory[2].at_ts,
+                p.theory[2].z,
+                p.verdict,
+                p.stop
             );
         }
-        None => {
+        let _ = writeln!(
+            s,
+            "\nTheory columns: value at T_s (z = (MD - theory)/stderr).\n"
+        );
+        let _ = writeln!(s, "![force against phi](force-vs-phi.png)\n");
+        let _ = writeln!(s, "## Headline numbers against SSW12\n");
+        match report.md_phi_c {
+            Some(c) => {
+                let _ = writeln!(
+                    s,
+                    "* MD phi_c estimate (sign change of the MD means, linear interpolation): {c:.3}; SSW12's simulation: \
+                     ~{SSW12_PHI_C}; default theory: {}. The MD estimate is only as good as the significance of the two \
+                     bracketing means (table above).",
+                    report.theory_phi_c.map_or("none".into(), |v| format!("{v:.3}"))
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "* MD phi_c: the MD means do not change sign across the points; SSW12's simulation: ~{SSW12_PHI_C}; \
+                     default theory: {}.",
+                    report.theory_phi_c.map_or("none".into(), |v| format!("{v:.3}"))
+                );
+            }
+        }
+        if let Some(p) = report.pairs.iter().find(|p| (p.phi - 0.66).abs() < 1e-9) {
             let _ = writeln!(
                 s,
-                "* MD phi_c: the MD means do not change sign across the points; SSW12's simulation: ~{SSW12_PHI_C}; \
-                 default theory: {}.",
-                report.theory_phi_c.map_or("none".into(), |v| format!("{v:.3}"))
+                "* phi = 0.66: per-interval sigma of F_x on A = {:.3} T_0/r (SSW12: {SSW12_SIGMA}); mean F_AB = {:+.4} +- \
+                 {:.4} T_0/r (SSW12: {SSW12_MEAN}; default theory at T_s {:+.4}).",
+                p.sigma_x_a, p.md.mean, p.md.standard_error, p.theory[0].at_ts
             );
         }
-    }
-    if let Some(p) = report.pairs.iter().find(|p| (p.phi - 0.66).abs() < 1e-9) {
-        let _ = writeln!(
-            s,
-            "* phi = 0.66: per-interval sigma of F_x on A = {:.3} T_0/r (SSW12: {SSW12_SIGMA}); mean F_AB = {:+.4} +- \
-             {:.4} T_0/r (SSW12: {SSW12_MEAN}; default theory at T_s {:+.4}).",
-            p.sigma_x_a, p.md.mean, p.md.standard_error, p.theory[0].at_ts
-        );
-    }
-    for p in &report.pairs {
-        let _ = writeln!(
-            s,
-            "* phi = {}: T_s/T_0 = {:.4}, collision frequency / Enskog(T_s) = {:.4}.",
-            p.phi, p.temperature_ratio, p.frequency_ratio
-        );
+        for p in &report.pairs {
+            let _ = writeln!(
+                s,
+                "* phi = {}: T_s/T_0 = {:.4}, collision frequency / Enskog(T_s) = {:.4}.",
+                p.phi, p.temperature_ratio, p.frequency_ratio
+            );
+        }
     }
     if !report.structure.is_empty() {
         let _ = writeln!(s, "\n## Structure factors\n");
@@ -1023,7 +1026,7 @@ pub fn markdown(
         let _ = writeln!(s, "\n![structure factors](structure.png)\n");
     }
     if !report.triples.is_empty() {
-        let _ = writeln!(s, "## Triples (SSW12 Fig. 3)\n");
+        let _ = writeln!(s, "\n## Triples (SSW12 Fig. 3)\n");
         for t in &report.triples {
             let _ = writeln!(
                 s,

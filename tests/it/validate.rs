@@ -294,6 +294,9 @@ fn triples_take_the_pair_forces_from_reference_folders() {
     ] {
         assert!(report.contains(needle), "report lacks {needle}:\n{report}");
     }
+    // No pair points of its own: no pair table, no phi_c line, no link to a force figure that is not drawn.
+    assert!(!report.contains("## Pair force against phi"), "{report}");
+    assert!(!out.join("force-vs-phi.png").exists());
     // triples.csv: both triples; on A the pair sum is -F_AB along x (y triple: also along y), and -F_AB + F_AC
     // for the x triple.
     let csv = std::fs::read_to_string(out.join("triples.csv")).unwrap();
