@@ -1043,7 +1043,7 @@ pub fn markdown(
         }
         let _ = writeln!(s);
     }
-    let _ = writeln!(s, "## Runs\n");
+    let _ = writeln!(s, "\n## Runs\n");
     let _ = writeln!(
         s,
         "| point | disks | intervals | collisions | wall s | stop | guard firings |"
