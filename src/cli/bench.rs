@@ -241,8 +241,8 @@ pub fn bar_summary(rates: &[(usize, f64, f64)]) -> Vec<String> {
     lines
 }
 
-/// Working-set sizes of the memory-latency profile (bytes): within the first-level cache, the second level, the reference
-/// systems' working set (1-4 MB), and main memory.
+/// Working-set sizes of the memory-latency profile (bytes): within the first-level cache, the second level, the
+/// reference systems' working set (1-4 MB), and main memory.
 pub const PROFILE_SIZES: [usize; 5] = [16 << 10, 256 << 10, 1 << 20, 4 << 20, 64 << 20];
 
 /// Nanoseconds per dependent load in a random cyclic chain of 64-byte lines spread over `bytes` of memory

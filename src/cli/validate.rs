@@ -3,7 +3,7 @@
 use crate::error::Error;
 use crate::validation::report::{build_report, write_report, Provenance};
 use crate::validation::run::estimate_full_seconds;
-use crate::validation::{run_plan, Mode, RunFolder, ValidationPlan};
+use crate::validation::{run_plan, Mode, ReferencePair, RunFolder, ValidationPlan};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -153,7 +153,9 @@ fn utc_now() -> String {
 
 /// Set up a new run folder from the arguments: the plan (with overrides), the mode, and the folder holding
 /// what a rebuild or a resume needs (the plan and the mode).
-fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf)> {
+/// The plan, mode and folder of a new run, with the plan's reference pairs (loaded before the folder is made, so
+/// that a bad `pair_references` is refused before anything runs).
+fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf, Vec<ReferencePair>)> {
     let mode = if args.full { Mode::Full } else { Mode::Quick };
     let mut plan = match &args.plan {
         Some(p) => ValidationPlan::load(p)?,
@@ -175,8 +177,7 @@ fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf)> {
         plan.seed = s;
     }
     plan.validate()?;
-    // A bad pair_reference is refused now, not when the report is written after the run.
-    plan.reference_pairs()?;
+    let references = plan.reference_pairs()?;
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from(match mode {
             Mode::Quick => "data/validation/quick",
@@ -208,7 +209,7 @@ fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf)> {
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
     }
-    Ok((plan, mode, dir))
+    Ok((plan, mode, dir, references))
 }
 
 /// Run `grancasimir validate`.
@@ -216,11 +217,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = &args.rebuild {
         return rebuild(dir);
     }
-    let (plan, mode, dir, command) = match &args.resume {
+    let (plan, mode, dir, references, command) = match &args.resume {
         Some(dir) => {
             let (plan, mode) = saved_plan(dir)?;
             plan.validate()?;
-            plan.reference_pairs()?;
+            let references = plan.reference_pairs()?;
             eprintln!("validate: continuing the run in {}", dir.display());
             let before = std::fs::read_to_string(dir.join("command")).unwrap_or_default();
             let command = format!(
@@ -228,14 +229,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 before.trim(),
                 std::env::args().collect::<Vec<_>>().join(" ")
             );
-            (plan, mode, dir.clone(), command)
+            (plan, mode, dir.clone(), references, command)
         }
         None => {
-            let (plan, mode, dir) = new_run(&args)?;
+            let (plan, mode, dir, references) = new_run(&args)?;
             (
                 plan,
                 mode,
                 dir,
+                references,
                 std::env::args().collect::<Vec<_>>().join(" "),
             )
         }
@@ -286,7 +288,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let report = build_report(&plan, &outcome, &plan.reference_pairs()?)?;
+    let report = build_report(&plan, &outcome, &references)?;
     let provenance = Provenance {
         command,
         commit: commit(),

@@ -68,7 +68,7 @@ pub struct ValidationPlan {
     /// Earlier validation folders (paths from the folder the command runs in) whose finished pair points give
     /// the MD pair forces the triples are compared with, where this plan has no pair point of that packing
     /// fraction and distance: one long pair run serves later triple runs, and a pair run at the distance of C
-    /// (`triple_distances[1]`, its plan's `distance`) completes the additive sum of the x triple. Their plans must
+    /// or D (`triple_distances`, its plan's `distance`) completes the triple's additive sum. Their plans must
     /// have the same `alpha`, `box_side`, `radius`, `tau`, `kick_rate` and `schedule`.
     pub pair_references: Vec<String>,
 }
@@ -219,38 +219,36 @@ impl ValidationPlan {
                 ));
             }
             let other = ValidationPlan::load(&plan_path)?;
-            let same = |key: &str, a: String, b: String| -> Result<()> {
-                if a == b {
-                    Ok(())
-                } else {
-                    Err(Error::invalid(
-                        "pair_references",
-                        format!(
-                            "{}: its plan has {key} = {b}, this plan {key} = {a}; pair forces are only comparable \
-                             for the same value",
-                            dir.display()
-                        ),
-                    ))
-                }
-            };
-            same("alpha", self.alpha.to_string(), other.alpha.to_string())?;
-            same(
-                "box_side",
-                self.box_side.to_string(),
-                other.box_side.to_string(),
-            )?;
-            same("radius", self.radius.to_string(), other.radius.to_string())?;
-            same("tau", self.tau.to_string(), other.tau.to_string())?;
-            same(
-                "kick_rate",
-                self.kick_rate.to_string(),
-                other.kick_rate.to_string(),
-            )?;
-            same(
-                "schedule",
-                format!("{:?}", self.schedule),
-                format!("{:?}", other.schedule),
-            )?;
+            let keys = [
+                ("alpha", self.alpha.to_string(), other.alpha.to_string()),
+                (
+                    "box_side",
+                    self.box_side.to_string(),
+                    other.box_side.to_string(),
+                ),
+                ("radius", self.radius.to_string(), other.radius.to_string()),
+                ("tau", self.tau.to_string(), other.tau.to_string()),
+                (
+                    "kick_rate",
+                    self.kick_rate.to_string(),
+                    other.kick_rate.to_string(),
+                ),
+                (
+                    "schedule",
+                    format!("{:?}", self.schedule),
+                    format!("{:?}", other.schedule),
+                ),
+            ];
+            if let Some((key, a, b)) = keys.iter().find(|(_, a, b)| a != b) {
+                return Err(Error::invalid(
+                    "pair_references",
+                    format!(
+                        "{}: its plan has {key} = {b}, this plan {key} = {a}; pair forces are only comparable for \
+                         the same value",
+                        dir.display()
+                    ),
+                ));
+            }
             let folder = RunFolder::new(dir, 0.0);
             let before = pairs.len();
             for p in other.points()? {

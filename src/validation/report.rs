@@ -339,11 +339,13 @@ fn sourced_force(pair: &Option<SourcedPair<'_>>, what: &str) -> ((f64, f64), Str
     }
 }
 
+/// Compare a triple with its pairs: `ab` the A-B pair, `third` the pair of A with the third intruder (D of the
+/// y triple, C of the x triple) at its distance.
 fn compare_triple(
     plan: &ValidationPlan,
     triple: &PointOutcome,
     ab: Option<SourcedPair<'_>>,
-    ac: Option<SourcedPair<'_>>,
+    third: Option<SourcedPair<'_>>,
 ) -> Result<TripleComparison> {
     let configuration = match triple.kind {
         PointKind::TripleY | PointKind::TripleX => {
@@ -358,78 +360,75 @@ fn compare_triple(
     let table = PressureTable::new(&fluid, configuration.box_side())?;
     let theory = nonadditivity(&table, &configuration, 0)?;
     let t = triple.temperature_ratio.mean;
+    let y_triple = triple.kind == PointKind::TripleY;
     let ((f, se), ab_source) = sourced_force(&ab, "F_AB");
-    // MD pair sum from the pair runs: on A, the AB pair gives (-F_AB, 0); the AD pair (D above A at the same
-    // distance) by symmetry (0, -F_AB); the AC pair (C on the far side of A) gives (+F_AC, 0) when a run at
-    // C's distance is at hand, else the x triple is compared with F_AB alone, as SSW12 do.
-    let (md_pair_sum, pair_source, reading) = match triple.kind {
-        PointKind::TripleY => {
-            let full = [triple.forces[0].force_x, triple.forces[0].force_y];
-            let dx = full[0].mean - -f;
-            let dy = full[1].mean - -f;
-            let sx = full[0].standard_error.hypot(se);
-            let sy = full[1].standard_error.hypot(se);
-            (
-                [(-f, se), (-f, se)],
-                ab_source,
-                format!(
-                    "F_A,BD - (F_AB + F_AD): x {:+.4} +- {:.4}, y {:+.4} +- {:.4} T_0/r ({:.1} and {:.1} sigma); theory \
-                     difference at T_s ({:+.5}, {:+.5})",
-                    dx,
-                    sx,
-                    dy,
-                    sy,
-                    dx.abs() / sx,
-                    dy.abs() / sy,
-                    (theory.full[0] - theory.pair_sum[0]) * t,
-                    (theory.full[1] - theory.pair_sum[1]) * t
-                ),
-            )
-        }
-        _ => {
-            let full_x = triple.forces[0].force_x;
-            // Paper convention along AB: F_A,BC = -f_x(A).
-            let (a, sa) = (-full_x.mean, full_x.standard_error);
-            // The ratio x / y with its first-order error (independent runs).
-            let ratio =
-                |x: f64, sx: f64, y: f64, sy: f64| (x / y, (x / y).abs() * (sx / x).hypot(sy / y));
-            let (r, sr) = ratio(a, sa, f, se);
-            let (theory_a, theory_ab) = (-theory.full[0] * t, -theory.pairs[0].force[0] * t);
-            let theory_sum = -theory.pair_sum[0] * t;
-            let mut reading = format!(
-                "F_A,BC = {a:+.4} +- {sa:.4} against F_AB = {f:+.4} +- {se:.4} T_0/r: difference {:+.4} ({:.1} sigma), \
-                 ratio F_A,BC / F_AB = {r:.2} +- {sr:.2}; theory at T_s F_A,BC = {theory_a:+.5} against F_AB = \
-                 {theory_ab:+.5} (ratio {:.2}) and F_AB - F_AC = {theory_sum:+.5} (ratio {:.2})",
-                a - f,
-                (a - f).abs() / sa.hypot(se),
-                theory_a / theory_ab,
-                theory_a / theory_sum
-            );
-            let ((g, sg), ac_source) = sourced_force(&ac, "F_AC");
+    let ((g, sg), third_source) = sourced_force(&third, if y_triple { "F_AD" } else { "F_AC" });
+    // One source named once when the third pair is the A-B point itself (D at the A-B distance).
+    let same_point = matches!((&ab, &third), (Some(a), Some(b)) if std::ptr::eq(a.0, b.0));
+    let pair_source = if same_point || (third.is_none() && !y_triple) {
+        ab_source
+    } else {
+        format!("{ab_source}; {third_source}")
+    };
+    // MD pair sum on A: the AB pair gives (-F_AB, 0); the AD pair (D above A) (0, -F_AD); the AC pair (C on the
+    // far side of A) (+F_AC, 0) when a run at C's distance is at hand, else the x triple is compared with F_AB
+    // alone, as SSW12 do.
+    let (md_pair_sum, reading) = if y_triple {
+        let full = [triple.forces[0].force_x, triple.forces[0].force_y];
+        let dx = full[0].mean - -f;
+        let dy = full[1].mean - -g;
+        let sx = full[0].standard_error.hypot(se);
+        let sy = full[1].standard_error.hypot(sg);
+        (
+            [(-f, se), (-g, sg)],
+            format!(
+                "F_A,BD - (F_AB + F_AD): x {:+.4} +- {:.4}, y {:+.4} +- {:.4} T_0/r ({:.1} and {:.1} sigma); theory \
+                 difference at T_s ({:+.5}, {:+.5})",
+                dx,
+                sx,
+                dy,
+                sy,
+                dx.abs() / sx,
+                dy.abs() / sy,
+                (theory.full[0] - theory.pair_sum[0]) * t,
+                (theory.full[1] - theory.pair_sum[1]) * t
+            ),
+        )
+    } else {
+        let full_x = triple.forces[0].force_x;
+        // Paper convention along AB: F_A,BC = -f_x(A).
+        let (a, sa) = (-full_x.mean, full_x.standard_error);
+        // The ratio x / y with its first-order error (independent runs).
+        let ratio =
+            |x: f64, sx: f64, y: f64, sy: f64| (x / y, (x / y).abs() * (sx / x).hypot(sy / y));
+        let (r, sr) = ratio(a, sa, f, se);
+        let (theory_a, theory_ab) = (-theory.full[0] * t, -theory.pairs[0].force[0] * t);
+        let theory_sum = -theory.pair_sum[0] * t;
+        let mut reading = format!(
+            "F_A,BC = {a:+.4} +- {sa:.4} against F_AB = {f:+.4} +- {se:.4} T_0/r: difference {:+.4} ({:.1} sigma), \
+             ratio F_A,BC / F_AB = {r:.2} +- {sr:.2}; theory at T_s F_A,BC = {theory_a:+.5} against F_AB = \
+             {theory_ab:+.5} (ratio {:.2}) and F_AB - F_AC = {theory_sum:+.5} (ratio {:.2})",
+            a - f,
+            (a - f).abs() / sa.hypot(se),
+            theory_a / theory_ab,
+            theory_a / theory_sum
+        );
+        let md_sum_x = if third.is_some() {
             let (sum, s_sum) = (f - g, se.hypot(sg));
-            if ac.is_some() {
-                let (q, sq) = ratio(a, sa, sum, s_sum);
-                let _ = write!(
-                    reading,
-                    "; MD additive sum F_AB - F_AC = {sum:+.4} +- {s_sum:.4} (F_AC = {g:+.4} +- {sg:.4}): F_A,BC - \
-                     (F_AB - F_AC) = {:+.4} +- {:.4} ({:.1} sigma), ratio {q:.2} +- {sq:.2}",
-                    a - sum,
-                    sa.hypot(s_sum),
-                    (a - sum).abs() / sa.hypot(s_sum)
-                );
-            }
-            let source = if ac.is_some() {
-                format!("{ab_source}; {ac_source}")
-            } else {
-                ab_source
-            };
-            let md_sum_x = if ac.is_some() {
-                (-sum, s_sum)
-            } else {
-                (-f, se)
-            };
-            ([md_sum_x, (0.0, 0.0)], source, reading)
-        }
+            let (q, sq) = ratio(a, sa, sum, s_sum);
+            let _ = write!(
+                reading,
+                "; MD additive sum F_AB - F_AC = {sum:+.4} +- {s_sum:.4} (F_AC = {g:+.4} +- {sg:.4}): F_A,BC - \
+                 (F_AB - F_AC) = {:+.4} +- {:.4} ({:.1} sigma), ratio {q:.2} +- {sq:.2}",
+                a - sum,
+                sa.hypot(s_sum),
+                (a - sum).abs() / sa.hypot(s_sum)
+            );
+            (-sum, s_sum)
+        } else {
+            (-f, se)
+        };
+        ([md_sum_x, (0.0, 0.0)], reading)
     };
     Ok(TripleComparison {
         label: triple.label.clone(),
@@ -445,7 +444,8 @@ fn compare_triple(
 
 /// Build the comparisons of a finished (or partial) validation. A triple is compared with the pair point of
 /// this run at its phi, else with one of `reference_pairs` (the plan's `pair_references` folders,
-/// [`ValidationPlan::reference_pairs`]); the x triple also with a pair at the distance of C if one is there.
+/// [`ValidationPlan::reference_pairs`]), and with the pair of A and the third intruder at its distance (D of the
+/// y triple, C of the x triple) where one is there.
 ///
 /// # Errors
 /// An invalid state point or geometry in the plan.
@@ -472,25 +472,26 @@ pub fn build_report(
     {
         // The pair of this packing fraction at `distance`: this run's own (at the plan's distance), else a
         // reference folder's.
+        let same_phi =
+            |q: &PointOutcome| q.kind == PointKind::Pair && (q.phi - p.phi).abs() < 1e-12;
         let find = |distance: f64| -> Option<SourcedPair<'_>> {
-            let same_phi =
-                |q: &PointOutcome| q.kind == PointKind::Pair && (q.phi - p.phi).abs() < 1e-12;
-            let own = (distance == plan.distance)
-                .then(|| outcome.points.iter().find(|q| same_phi(q)))
-                .flatten()
-                .map(|q| (q, "this run".to_string()));
-            own.or_else(|| {
+            let own = if distance == plan.distance {
+                outcome.points.iter().find(|q| same_phi(q))
+            } else {
+                None
+            };
+            own.map(|q| (q, "this run".to_string())).or_else(|| {
                 reference_pairs
                     .iter()
                     .find(|r| r.distance == distance && same_phi(&r.outcome))
                     .map(|r| (&r.outcome, r.folder.clone()))
             })
         };
-        let ac = match p.kind {
-            PointKind::TripleX => find(plan.triple_distances[1]),
-            _ => None,
+        let third = match p.kind {
+            PointKind::TripleY => find(plan.triple_distances[0]),
+            _ => find(plan.triple_distances[1]),
         };
-        triples.push(compare_triple(plan, p, find(plan.distance), ac)?);
+        triples.push(compare_triple(plan, p, find(plan.distance), third)?);
     }
     pairs.sort_by(|a, b| a.phi.total_cmp(&b.phi));
     let md_phi_c = pairs.windows(2).find_map(|w| {
