@@ -123,6 +123,57 @@ pub struct TripleComparison {
     pub pair_source: String,
     /// Plain-language reading.
     pub reading: String,
+    /// Every intruder of the triple against the sum of its pair forces.
+    pub intruders: Vec<IntruderAdditivity>,
+    /// The MD pair runs those sums use, one per centre distance.
+    pub pair_forces: Vec<PairForceUsed>,
+    /// Pairs of intruders that no line along x or y cuts both of (their projections on both axes are apart), so
+    /// that the theory's chord rule (docs/theory.md section 6.5) gives them no force on each other.
+    pub theory_blind_pairs: Vec<[String; 2]>,
+}
+
+/// The force on one intruder of a triple against the vector sum of its pair forces `F(d_ij) e_ij` (`e_ij` the
+/// unit vector from partner `j` to the intruder, so a repulsion `F > 0` pushes it away).
+#[derive(Debug, Clone, Serialize)]
+pub struct IntruderAdditivity {
+    /// Intruder name.
+    pub name: String,
+    /// MD force on it in the triple (x, y; T_0/r).
+    pub md: [SeriesStatistics; 2],
+    /// Vector sum of the MD pair forces, `(value, standard error)` per component; the error of a pair run that
+    /// enters twice (two partners at one distance) counts linearly. `None` if a partner distance has no run.
+    pub md_pair_sum: Option<[(f64, f64); 2]>,
+    /// Partner distances without an MD pair run (r).
+    pub missing_distances: Vec<f64>,
+    /// Default theory at `T_s`: the force in the triple (T_0/r).
+    pub theory_full: [f64; 2],
+    /// Default theory at `T_s`: the vector sum of its pair forces (T_0/r).
+    pub theory_pair_sum: [f64; 2],
+}
+
+impl IntruderAdditivity {
+    /// MD force in the triple minus the MD pair sum, `(value, standard error)` per component.
+    pub fn difference(&self) -> Option<[(f64, f64); 2]> {
+        self.md_pair_sum.map(|sum| {
+            [0, 1].map(|a| {
+                (
+                    self.md[a].mean - sum[a].0,
+                    self.md[a].standard_error.hypot(sum[a].1),
+                )
+            })
+        })
+    }
+}
+
+/// An MD pair force used for a triple's pair sums.
+#[derive(Debug, Clone, Serialize)]
+pub struct PairForceUsed {
+    /// Centre distance (r).
+    pub distance: f64,
+    /// `F(d)` with its standard error (T_0/r, positive: repulsion).
+    pub force: (f64, f64),
+    /// `this run` or the reference folder, with the point and its intervals.
+    pub source: String,
 }
 
 /// Everything the report states.
@@ -281,6 +332,85 @@ fn verdict(md: &SeriesStatistics, theory: &[TheoryValue]) -> String {
     text
 }
 
+/// The Markdown table of a triple's intruders against the sums of their pair forces.
+fn write_intruder_table(s: &mut String, t: &TripleComparison) {
+    let vector = |v: [(f64, f64); 2]| {
+        format!(
+            "({:+.4} +- {:.4}, {:+.4} +- {:.4})",
+            v[0].0, v[0].1, v[1].0, v[1].1
+        )
+    };
+    let _ = writeln!(
+        s,
+        "\n{} at phi = {}: the force on every intruder against the vector sum of its MD pair forces (T_0/r; theory: \
+         default model at T_s)\n",
+        t.label, t.phi
+    );
+    let _ = writeln!(
+        s,
+        "| intruder | MD in the triple | sum of MD pair forces | difference (sigma) | theory: triple | theory: pair \
+         sum |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for r in &t.intruders {
+        let md = vector(r.md.map(|m| (m.mean, m.standard_error)));
+        let (sum, difference) = match (r.md_pair_sum, r.difference()) {
+            (Some(sum), Some(d)) => (
+                vector(sum),
+                format!(
+                    "{} ({:.1}, {:.1})",
+                    vector(d),
+                    d[0].0.abs() / d[0].1,
+                    d[1].0.abs() / d[1].1
+                ),
+            ),
+            _ => {
+                let missing: Vec<String> = r
+                    .missing_distances
+                    .iter()
+                    .map(|d| format!("{d:.2}"))
+                    .collect();
+                (
+                    format!("no pair run at distance {}", missing.join(", ")),
+                    "-".to_string(),
+                )
+            }
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {md} | {sum} | {difference} | ({:+.5}, {:+.5}) | ({:+.5}, {:+.5}) |",
+            r.name, r.theory_full[0], r.theory_full[1], r.theory_pair_sum[0], r.theory_pair_sum[1]
+        );
+    }
+    if !t.pair_forces.is_empty() {
+        let used: Vec<String> = t
+            .pair_forces
+            .iter()
+            .map(|u| {
+                format!(
+                    "F({:.2}) = {:+.4} +- {:.4} from {}",
+                    u.distance, u.force.0, u.force.1, u.source
+                )
+            })
+            .collect();
+        let _ = writeln!(s, "\nMD pair forces used: {}.", used.join("; "));
+    }
+    if !t.theory_blind_pairs.is_empty() {
+        let pairs: Vec<String> = t
+            .theory_blind_pairs
+            .iter()
+            .map(|[a, b]| format!("{a}-{b}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "\nIn the theory the intruders of {} do not act on each other: its chord rule (docs/theory.md section \
+             6.5) follows chords along x and y only, and no such line cuts both intruders of these pairs. The MD \
+             pair sums use the pair force at their distance, whatever the direction.",
+            pairs.join(", ")
+        );
+    }
+}
+
 /// Compare the MD pair force of a point with every theory variant.
 ///
 /// # Errors
@@ -339,13 +469,90 @@ fn sourced_force(pair: &Option<SourcedPair<'_>>, what: &str) -> ((f64, f64), Str
     }
 }
 
-/// Compare a triple with its pairs: `ab` the A-B pair, `third` the pair of A with the third intruder (D of the
-/// y triple, C of the x triple) at its distance.
-fn compare_triple(
+/// Whether two centre distances name the same pair (equal up to rounding: a distance computed from a triple's
+/// centres against a plan's `distance` key).
+fn same_distance(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
+/// Every intruder of `configuration` against the vector sum of its MD pair forces from `pair_at` (the pair run at
+/// a centre distance, if any), with the default theory `theory[i]` of intruder `i` scaled to `T_s`
+/// (`temperature_ratio`). Also returns the pair runs used, one per distance.
+fn intruder_additivity<'a>(
+    configuration: &crate::geometry::Configuration,
+    triple: &PointOutcome,
+    theory: &[crate::theory::casimir::Nonadditivity],
+    temperature_ratio: f64,
+    pair_at: &dyn Fn(f64) -> Option<SourcedPair<'a>>,
+) -> (Vec<IntruderAdditivity>, Vec<PairForceUsed>) {
+    let intruders = configuration.intruders();
+    let l = configuration.box_side();
+    let mut used: Vec<(&'a PointOutcome, PairForceUsed)> = Vec::new();
+    let mut rows = Vec::with_capacity(intruders.len());
+    for (i, target) in intruders.iter().enumerate() {
+        // Per pair run: its force and the sum of the unit vectors it enters with.
+        let mut terms: Vec<(&'a PointOutcome, (f64, f64), [f64; 2])> = Vec::new();
+        let mut missing_distances = Vec::new();
+        for (j, partner) in intruders.iter().enumerate() {
+            if j == i {
+                continue;
+            }
+            let dx = crate::geometry::minimum_image(target.center[0] - partner.center[0], l);
+            let dy = crate::geometry::minimum_image(target.center[1] - partner.center[1], l);
+            let d = dx.hypot(dy);
+            let e = [dx / d, dy / d];
+            let found = pair_at(d).and_then(|(p, source)| p.pair_force.map(|f| (p, f, source)));
+            let Some((p, f, source)) = found else {
+                missing_distances.push(d);
+                continue;
+            };
+            if !used.iter().any(|(q, _)| std::ptr::eq(*q, p)) {
+                used.push((
+                    p,
+                    PairForceUsed {
+                        distance: d,
+                        force: (f.mean, f.standard_error),
+                        source: format!("{source} ({}, {} intervals)", p.label, p.intervals),
+                    },
+                ));
+            }
+            match terms.iter_mut().find(|(q, _, _)| std::ptr::eq(*q, p)) {
+                Some(term) => {
+                    term.2[0] += e[0];
+                    term.2[1] += e[1];
+                }
+                None => terms.push((p, (f.mean, f.standard_error), e)),
+            }
+        }
+        let md_pair_sum = missing_distances.is_empty().then(|| {
+            [0, 1].map(|a| {
+                let value: f64 = terms.iter().map(|(_, f, c)| f.0 * c[a]).sum();
+                let variance: f64 = terms.iter().map(|(_, f, c)| (f.1 * c[a]).powi(2)).sum();
+                (value, variance.sqrt())
+            })
+        });
+        let t = temperature_ratio;
+        rows.push(IntruderAdditivity {
+            name: target.name.clone(),
+            md: [triple.forces[i].force_x, triple.forces[i].force_y],
+            md_pair_sum,
+            missing_distances,
+            theory_full: [theory[i].full[0] * t, theory[i].full[1] * t],
+            theory_pair_sum: [theory[i].pair_sum[0] * t, theory[i].pair_sum[1] * t],
+        });
+    }
+    let mut pair_forces: Vec<PairForceUsed> = used.into_iter().map(|(_, u)| u).collect();
+    pair_forces.sort_by(|a, b| a.distance.total_cmp(&b.distance));
+    (rows, pair_forces)
+}
+
+/// Compare a triple with its pairs, found by `pair_at` (the MD pair run at a centre distance, if any): the force
+/// on A with the A-B pair and the pair of A with the third intruder (D of the y triple, C of the x triple) at its
+/// distance, and every intruder with the vector sum of its pair forces.
+fn compare_triple<'a>(
     plan: &ValidationPlan,
     triple: &PointOutcome,
-    ab: Option<SourcedPair<'_>>,
-    third: Option<SourcedPair<'_>>,
+    pair_at: &dyn Fn(f64) -> Option<SourcedPair<'a>>,
 ) -> Result<TripleComparison> {
     let configuration = match triple.kind {
         PointKind::TripleY | PointKind::TripleX => {
@@ -358,9 +565,30 @@ fn compare_triple(
     let state = StatePoint::new(triple.phi, triple.alpha)?;
     let fluid = DrivenFluid::new(&state, &ModelOptions::default())?;
     let table = PressureTable::new(&fluid, configuration.box_side())?;
-    let theory = nonadditivity(&table, &configuration, 0)?;
+    let theories = (0..configuration.intruders().len())
+        .map(|i| nonadditivity(&table, &configuration, i))
+        .collect::<Result<Vec<_>>>()?;
+    let theory = &theories[0];
     let t = triple.temperature_ratio.mean;
     let y_triple = triple.kind == PointKind::TripleY;
+    let ab = pair_at(plan.distance);
+    let third = pair_at(plan.triple_distances[if y_triple { 0 } else { 1 }]);
+    let (intruders, pair_forces) =
+        intruder_additivity(&configuration, triple, &theories, t, pair_at);
+    let list = configuration.intruders();
+    let l = configuration.box_side();
+    let mut theory_blind_pairs = Vec::new();
+    for (i, a) in list.iter().enumerate() {
+        for b in &list[i + 1..] {
+            let reach = a.radius + b.radius;
+            let apart = |k: usize| {
+                crate::geometry::minimum_image(a.center[k] - b.center[k], l).abs() >= reach
+            };
+            if apart(0) && apart(1) {
+                theory_blind_pairs.push([a.name.clone(), b.name.clone()]);
+            }
+        }
+    }
     let ((f, se), ab_source) = sourced_force(&ab, "F_AB");
     let ((g, sg), third_source) = sourced_force(&third, if y_triple { "F_AD" } else { "F_AC" });
     // One source named once when the third pair is the A-B point itself (D at the A-B distance).
@@ -439,6 +667,9 @@ fn compare_triple(
         theory_pair_sum: [theory.pair_sum[0] * t, theory.pair_sum[1] * t],
         pair_source,
         reading,
+        intruders,
+        pair_forces,
+        theory_blind_pairs,
     })
 }
 
@@ -475,7 +706,7 @@ pub fn build_report(
         let same_phi =
             |q: &PointOutcome| q.kind == PointKind::Pair && (q.phi - p.phi).abs() < 1e-12;
         let find = |distance: f64| -> Option<SourcedPair<'_>> {
-            let own = if distance == plan.distance {
+            let own = if same_distance(distance, plan.distance) {
                 outcome.points.iter().find(|q| same_phi(q))
             } else {
                 None
@@ -483,15 +714,11 @@ pub fn build_report(
             own.map(|q| (q, "this run".to_string())).or_else(|| {
                 reference_pairs
                     .iter()
-                    .find(|r| r.distance == distance && same_phi(&r.outcome))
+                    .find(|r| same_distance(r.distance, distance) && same_phi(&r.outcome))
                     .map(|r| (&r.outcome, r.folder.clone()))
             })
         };
-        let third = match p.kind {
-            PointKind::TripleY => find(plan.triple_distances[0]),
-            _ => find(plan.triple_distances[1]),
-        };
-        triples.push(compare_triple(plan, p, find(plan.distance), third)?);
+        triples.push(compare_triple(plan, p, &find)?);
     }
     pairs.sort_by(|a, b| a.phi.total_cmp(&b.phi));
     let md_phi_c = pairs.windows(2).find_map(|w| {
@@ -650,8 +877,8 @@ pub struct Provenance {
     pub date: String,
 }
 
-/// Write `report.md`, `forces.csv`, `structure-phi*.csv`, `triples.csv`, `report.json` and the figures into
-/// `dir`. Returns the files written.
+/// Write `report.md`, `forces.csv`, `structure-phi*.csv`, `triples.csv`, `triple-intruders.csv`, `report.json`
+/// and the figures into `dir`. Returns the files written.
 ///
 /// # Errors
 /// Unwritable files or failing figures.
@@ -790,6 +1017,64 @@ pub fn write_report(
              compare); theory at T_s, default model"
                 .to_string(),
         );
+        write_csv(&path, &h, &columns, rows)?;
+        files.push(path);
+        let path = dir.join("triple-intruders.csv");
+        let columns = [
+            "label",
+            "phi",
+            "intruder",
+            "md_f_x",
+            "md_f_x_stderr",
+            "md_f_y",
+            "md_f_y_stderr",
+            "md_pair_sum_x",
+            "md_pair_sum_x_stderr",
+            "md_pair_sum_y",
+            "md_pair_sum_y_stderr",
+            "theory_f_x_ts",
+            "theory_f_y_ts",
+            "theory_pair_sum_x_ts",
+            "theory_pair_sum_y_ts",
+        ];
+        let rows = report
+            .triples
+            .iter()
+            .flat_map(|t| {
+                t.intruders.iter().map(|r| {
+                    let mut row = vec![t.label.clone(), t.phi.to_string(), r.name.clone()];
+                    for m in &r.md {
+                        row.extend([m.mean.to_string(), m.standard_error.to_string()]);
+                    }
+                    let sum = r.md_pair_sum.unwrap_or([(f64::NAN, f64::NAN); 2]);
+                    for (v, e) in sum {
+                        row.extend([v.to_string(), e.to_string()]);
+                    }
+                    row.extend(r.theory_full.iter().map(|v| v.to_string()));
+                    row.extend(r.theory_pair_sum.iter().map(|v| v.to_string()));
+                    row
+                })
+            })
+            .collect();
+        let mut h = header.clone();
+        h.push(
+            "force on every intruder of the triple (x, y) and the vector sum of its MD pair forces F(d_ij) e_ij (e_ij \
+             from partner j to the intruder; NaN where a partner distance has no pair run); theory at T_s, default \
+             model"
+                .to_string(),
+        );
+        for t in &report.triples {
+            for u in &t.pair_forces {
+                h.push(format!(
+                    "{}: F({}) = {} +- {} from {}",
+                    t.label,
+                    u.distance,
+                    u.force.0,
+                    u.force.1,
+                    u.source.replace(',', ";")
+                ));
+            }
+        }
         write_csv(&path, &h, &columns, rows)?;
         files.push(path);
     }
@@ -1042,6 +1327,9 @@ pub fn markdown(
                 t.pair_source
             );
         }
+        for t in &report.triples {
+            write_intruder_table(&mut s, t);
+        }
         let _ = writeln!(s);
     }
     let _ = writeln!(s, "\n## Runs\n");
@@ -1058,4 +1346,119 @@ pub fn markdown(
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Configuration, Intruder};
+    use crate::theory::casimir::Nonadditivity;
+
+    /// A finished point with the given per-intruder mean forces (x, y), errors 0.001, and a pair force.
+    fn point(forces: &[(&str, f64, f64)], pair_force: Option<(f64, f64)>) -> PointOutcome {
+        let stats = |mean: f64, standard_error: f64| serde_json::json!({"samples": 100, "mean": mean, "standard_error": standard_error, "sigma": 0.2});
+        let forces: Vec<serde_json::Value> = forces
+            .iter()
+            .map(|(name, x, y)| {
+                serde_json::json!({"name": name, "force_x": stats(*x, 0.001), "force_y": stats(*y, 0.001)})
+            })
+            .collect();
+        serde_json::from_value(serde_json::json!({
+            "label": "p", "kind": "pair", "phi": 0.24, "alpha": 0.8, "disks": 10, "intervals": 100,
+            "wall_seconds": 1.0, "collisions": 1000, "stop": "time-budget",
+            "temperature_ratio": stats(1.0, 0.0), "collision_frequency": stats(1.0, 0.0),
+            "enskog_collision_frequency": 1.0, "forces": forces,
+            "pair_force": pair_force.map(|(m, e)| stats(m, e)), "structure": null, "guard_firings": 0,
+            "seeds": [1]
+        }))
+        .unwrap()
+    }
+
+    fn no_theory(n: usize) -> Vec<Nonadditivity> {
+        (0..n)
+            .map(|_| Nonadditivity {
+                target: String::new(),
+                full: [0.0; 2],
+                pairs: Vec::new(),
+                pair_sum: [0.0; 2],
+                deviation: f64::NAN,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn pair_sums_point_away_from_partners_and_count_one_run_once() {
+        // The y triple: A at (85, 100), B 30 to its right, D 30 above A (B-D at 30 sqrt 2).
+        let triple_y = Configuration::new(
+            200.0,
+            vec![
+                Intruder::new("A", 85.0, 100.0, 10.0),
+                Intruder::new("B", 115.0, 100.0, 10.0),
+                Intruder::new("D", 85.0, 130.0, 10.0),
+            ],
+            1.0,
+        )
+        .unwrap();
+        let measured = point(
+            &[("A", -0.01, -0.01), ("B", 0.03, -0.01), ("D", -0.01, 0.03)],
+            None,
+        );
+        let near = point(&[], Some((0.02, 0.002)));
+        let diagonal = point(&[], Some((0.01, 0.003)));
+        let pair_at = |d: f64| -> Option<SourcedPair<'_>> {
+            if same_distance(d, 30.0) {
+                Some((&near, "near".to_string()))
+            } else if same_distance(d, 1800f64.sqrt()) {
+                Some((&diagonal, "diagonal".to_string()))
+            } else {
+                None
+            }
+        };
+        let (rows, used) = intruder_additivity(&triple_y, &measured, &no_theory(3), 1.0, &pair_at);
+        assert_eq!(used.len(), 2);
+        assert!(same_distance(used[0].distance, 30.0) && used[0].source.starts_with("near"));
+        let sum = |i: usize| rows[i].md_pair_sum.unwrap();
+        // A: pushed away from B (-x) and from D (-y) by F(30); one run, two components.
+        let a = sum(0);
+        assert!((a[0].0 + 0.02).abs() < 1e-15 && (a[1].0 + 0.02).abs() < 1e-15);
+        assert!((a[0].1 - 0.002).abs() < 1e-15 && (a[1].1 - 0.002).abs() < 1e-15);
+        // B: F(30) along +x plus F(42.4) along (1, -1)/sqrt 2; errors of independent runs in quadrature.
+        let (b, h) = (sum(1), 0.5f64.sqrt());
+        assert!((b[0].0 - (0.02 + 0.01 * h)).abs() < 1e-15, "{b:?}");
+        assert!((b[1].0 + 0.01 * h).abs() < 1e-15, "{b:?}");
+        assert!((b[0].1 - 0.002f64.hypot(0.003 * h)).abs() < 1e-15);
+        let difference = rows[1].difference().unwrap();
+        assert!((difference[0].0 - (0.03 - b[0].0)).abs() < 1e-15);
+        assert!((difference[0].1 - 0.001f64.hypot(b[0].1)).abs() < 1e-15);
+        // Without the diagonal run B and D have no sum and name the missing distance; A keeps its sum.
+        let only_near = |d: f64| pair_at(d).filter(|(p, _)| std::ptr::eq(*p, &near));
+        let (rows, _) = intruder_additivity(&triple_y, &measured, &no_theory(3), 1.0, &only_near);
+        assert!(rows[0].md_pair_sum.is_some() && rows[1].md_pair_sum.is_none());
+        assert!(same_distance(rows[2].missing_distances[0], 1800f64.sqrt()));
+        // A symmetric chain: the middle intruder meets one run from both sides; the contributions cancel
+        // exactly, error included (the same estimate enters twice, so its errors add linearly).
+        let chain = Configuration::new(
+            200.0,
+            vec![
+                Intruder::new("A", 70.0, 100.0, 10.0),
+                Intruder::new("B", 100.0, 100.0, 10.0),
+                Intruder::new("C", 130.0, 100.0, 10.0),
+            ],
+            1.0,
+        )
+        .unwrap();
+        let measured = point(&[("A", 0.0, 0.0), ("B", 0.0, 0.0), ("C", 0.0, 0.0)], None);
+        let at = |d: f64| -> Option<SourcedPair<'_>> {
+            (same_distance(d, 30.0) || same_distance(d, 60.0)).then(|| (&near, "near".to_string()))
+        };
+        let (rows, used) = intruder_additivity(&chain, &measured, &no_theory(3), 1.0, &at);
+        assert_eq!(used.len(), 1, "one run, listed once");
+        assert_eq!(rows[1].md_pair_sum.unwrap()[0], (0.0, 0.0));
+        // A: the same run at 30 and (standing in) at 60, both pushing it to -x: twice F, twice the error.
+        let a = rows[0].md_pair_sum.unwrap();
+        assert!(
+            (a[0].0 + 0.04).abs() < 1e-15 && (a[0].1 - 0.004).abs() < 1e-15,
+            "{a:?}"
+        );
+    }
 }

@@ -318,6 +318,36 @@ fn triples_take_the_pair_forces_from_reference_folders() {
         };
         assert!((value(row, 6) - expected).abs() < 1e-12, "{row:?}");
     }
+    // triple-intruders.csv: every intruder of both triples; A's pair sums as above, B of the x triple has no run
+    // at its distance to C (100) and names it in the report.
+    let csv = std::fs::read_to_string(out.join("triple-intruders.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 7, "{csv}");
+    assert_eq!(rows[0][..4], ["label", "phi", "intruder", "md_f_x"]);
+    let row = |label: &str, name: &str| {
+        rows.iter()
+            .find(|r| r[0].starts_with(label) && r[2] == name)
+            .unwrap_or_else(|| panic!("no row {label} {name}: {csv}"))
+    };
+    assert!((value(row("triple-x", "A"), 7) - (-f_ab + f_ac)).abs() < 1e-12);
+    assert!((value(row("triple-y", "A"), 9) + f_ab).abs() < 1e-12);
+    assert!(value(row("triple-x", "B"), 7).is_nan());
+    assert!(
+        report.contains("| B | ") && report.contains("no pair run at distance 100.00"),
+        "{report}"
+    );
+    // B and D of the y triple are diagonal neighbours, which the theory's axis-aligned chords do not connect.
+    assert_eq!(
+        report
+            .matches("In the theory the intruders of B-D do not act")
+            .count(),
+        1,
+        "{report}"
+    );
     // Without the pair at C's distance the x triple is compared with F_AB alone.
     let o = validate(
         "triples-ab",
