@@ -141,7 +141,9 @@ pub struct IntruderAdditivity {
     /// MD force on it in the triple (x, y; T_0/r).
     pub md: [SeriesStatistics; 2],
     /// Vector sum of the MD pair forces, `(value, standard error)` per component; the error of a pair run that
-    /// enters twice (two partners at one distance) counts linearly. `None` if a partner distance has no run.
+    /// enters twice (two partners at one distance) counts linearly, and a partner whose separation has each
+    /// component 0 or `L/2` adds nothing (its pair force vanishes by symmetry). `None` if a partner distance has
+    /// no run.
     pub md_pair_sum: Option<[(f64, f64); 2]>,
     /// Partner distances without an MD pair run (r).
     pub missing_distances: Vec<f64>,
@@ -488,6 +490,7 @@ fn intruder_additivity<'a>(
     let intruders = configuration.intruders();
     let l = configuration.box_side();
     let mut used: Vec<(&'a PointOutcome, PairForceUsed)> = Vec::new();
+    let mut symmetric: Vec<f64> = Vec::new();
     let mut rows = Vec::with_capacity(intruders.len());
     for (i, target) in intruders.iter().enumerate() {
         // Per pair run: its force and the sum of the unit vectors it enters with.
@@ -501,6 +504,15 @@ fn intruder_additivity<'a>(
             let dy = crate::geometry::minimum_image(target.center[1] - partner.center[1], l);
             let d = dx.hypot(dy);
             let e = [dx / d, dy / d];
+            // Each component of the separation 0 or L/2: mirroring the box through the intruder maps the partner
+            // onto one of its own images, so the pair force vanishes by symmetry (the x triple's B-C at L/2).
+            let on_mirror = |c: f64| c.abs() <= 1e-9 * l || (c.abs() - 0.5 * l).abs() <= 1e-9 * l;
+            if on_mirror(dx) && on_mirror(dy) {
+                if !symmetric.iter().any(|&q| same_distance(q, d)) {
+                    symmetric.push(d);
+                }
+                continue;
+            }
             let found = pair_at(d).and_then(|(p, source)| p.pair_force.map(|f| (p, f, source)));
             let Some((p, f, source)) = found else {
                 missing_distances.push(d);
@@ -542,6 +554,11 @@ fn intruder_additivity<'a>(
         });
     }
     let mut pair_forces: Vec<PairForceUsed> = used.into_iter().map(|(_, u)| u).collect();
+    pair_forces.extend(symmetric.into_iter().map(|distance| PairForceUsed {
+        distance,
+        force: (0.0, 0.0),
+        source: "symmetry (each component of the separation 0 or half the box side)".to_string(),
+    }));
     pair_forces.sort_by(|a, b| a.distance.total_cmp(&b.distance));
     (rows, pair_forces)
 }
@@ -1435,6 +1452,33 @@ mod tests {
         let (rows, _) = intruder_additivity(&triple_y, &measured, &no_theory(3), 1.0, &only_near);
         assert!(rows[0].md_pair_sum.is_some() && rows[1].md_pair_sum.is_none());
         assert!(same_distance(rows[2].missing_distances[0], 1800f64.sqrt()));
+        // The x triple: B and C are half the box apart, so their pair force vanishes by symmetry and needs no run.
+        let triple_x = Configuration::new(
+            200.0,
+            vec![
+                Intruder::new("A", 85.0, 100.0, 10.0),
+                Intruder::new("B", 115.0, 100.0, 10.0),
+                Intruder::new("C", 15.0, 100.0, 10.0),
+            ],
+            1.0,
+        )
+        .unwrap();
+        let far = point(&[], Some((0.005, 0.004)));
+        let at = |d: f64| -> Option<SourcedPair<'_>> {
+            if same_distance(d, 30.0) {
+                Some((&near, "near".to_string()))
+            } else {
+                same_distance(d, 70.0).then(|| (&far, "far".to_string()))
+            }
+        };
+        let (rows, used) = intruder_additivity(&triple_x, &measured, &no_theory(3), 1.0, &at);
+        assert_eq!(rows[1].md_pair_sum.unwrap(), [(0.02, 0.002), (0.0, 0.0)]);
+        assert_eq!(rows[2].md_pair_sum.unwrap(), [(-0.005, 0.004), (0.0, 0.0)]);
+        let a = rows[0].md_pair_sum.unwrap();
+        assert!((a[0].0 - (-0.02 + 0.005)).abs() < 1e-15);
+        assert!(used
+            .iter()
+            .any(|u| same_distance(u.distance, 100.0) && u.force == (0.0, 0.0)));
         // A symmetric chain: the middle intruder meets one run from both sides; the contributions cancel
         // exactly, error included (the same estimate enters twice, so its errors add linearly).
         let chain = Configuration::new(

@@ -318,8 +318,9 @@ fn triples_take_the_pair_forces_from_reference_folders() {
         };
         assert!((value(row, 6) - expected).abs() < 1e-12, "{row:?}");
     }
-    // triple-intruders.csv: every intruder of both triples; A's pair sums as above, B of the x triple has no run
-    // at its distance to C (100) and names it in the report.
+    // triple-intruders.csv: every intruder of both triples; A's pair sums as above; B of the x triple is half the
+    // box from C, a pair force that vanishes by symmetry, so its sum is F_AB; the y triple's B and D have no run at
+    // their distance (42.43) and the report names it.
     let csv = std::fs::read_to_string(out.join("triple-intruders.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
@@ -335,9 +336,11 @@ fn triples_take_the_pair_forces_from_reference_folders() {
     };
     assert!((value(row("triple-x", "A"), 7) - (-f_ab + f_ac)).abs() < 1e-12);
     assert!((value(row("triple-y", "A"), 9) + f_ab).abs() < 1e-12);
-    assert!(value(row("triple-x", "B"), 7).is_nan());
+    assert!((value(row("triple-x", "B"), 7) - f_ab).abs() < 1e-12);
+    assert!((value(row("triple-x", "C"), 7) + f_ac).abs() < 1e-12);
+    assert!(value(row("triple-y", "B"), 7).is_nan());
     assert!(
-        report.contains("| B | ") && report.contains("no pair run at distance 100.00"),
+        report.contains("| B | ") && report.contains("no pair run at distance 42.43"),
         "{report}"
     );
     // B and D of the y triple are diagonal neighbours, which the theory's axis-aligned chords do not connect.
