@@ -30,6 +30,9 @@
 //! * [`math`]: small dense solves, quadrature, root finding.
 //! * [`io`], [`plot`]: files and figures. [`cli`]: the command line.
 
+/// The git commit this build was made from (short hash; "unknown" when built outside a git checkout).
+pub const BUILD_COMMIT: &str = env!("GRANCASIMIR_COMMIT");
+
 pub mod cli;
 pub mod error;
 pub mod geometry;

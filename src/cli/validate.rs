@@ -116,14 +116,18 @@ fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The commit the running binary was built from (not the checkout it runs in).
 fn commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+    crate::BUILD_COMMIT.to_string()
+}
+
+/// The command line of this process and the commit of its binary, as recorded in a run folder's `command`.
+fn this_command() -> String {
+    format!(
+        "{} (grancasimir built at commit {})",
+        std::env::args().collect::<Vec<_>>().join(" "),
+        crate::BUILD_COMMIT
+    )
 }
 
 /// UTC date and time from the system clock (civil calendar from days since the epoch).
@@ -224,22 +228,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let references = plan.reference_pairs()?;
             eprintln!("validate: continuing the run in {}", dir.display());
             let before = std::fs::read_to_string(dir.join("command")).unwrap_or_default();
-            let command = format!(
-                "{} (continued with: {})",
-                before.trim(),
-                std::env::args().collect::<Vec<_>>().join(" ")
-            );
+            let command = format!("{} (continued with: {})", before.trim(), this_command());
             (plan, mode, dir.clone(), references, command)
         }
         None => {
             let (plan, mode, dir, references) = new_run(&args)?;
-            (
-                plan,
-                mode,
-                dir,
-                references,
-                std::env::args().collect::<Vec<_>>().join(" "),
-            )
+            (plan, mode, dir, references, this_command())
         }
     };
     let path = dir.join("command");

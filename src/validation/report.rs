@@ -888,7 +888,8 @@ fn write_csv(
 pub struct Provenance {
     /// The command line.
     pub command: String,
-    /// The git commit, if known.
+    /// The commit of the binary that wrote the report (for a run, the one that ran it; for `--rebuild`, the
+    /// rebuilding one; the run's own is in `command`).
     pub commit: String,
     /// UTC date and time.
     pub date: String,
@@ -910,7 +911,10 @@ pub fn write_report(
     let mut files = Vec::new();
     let header = vec![
         format!("validate ({:?} mode); recorded command: {}", outcome.mode, provenance.command),
-        format!("commit: {}  date: {}", provenance.commit, provenance.date),
+        format!(
+            "report written by grancasimir built at commit {}  date: {}",
+            provenance.commit, provenance.date
+        ),
         "forces in T_0/r (theory at_ts = theory at T_0 times T_s/T_0); F_AB > 0 is repulsion; errors are 1 standard error (block averaging)".to_string(),
     ];
     // Forces.
@@ -1184,7 +1188,7 @@ pub fn markdown(
     );
     let _ = writeln!(
         s,
-        "Command `{}`, commit `{}`, {}. Wall time {:.0} s. Reference pair L = {}, R = {}, D_AB = {}, alpha = {}, \
+        "Command `{}`; report written by grancasimir built at commit `{}`, {}. Wall time {:.0} s. Reference pair L = {}, R = {}, D_AB = {}, alpha = {}, \
          tau = {} collisions per disk, {} replicas per point, {} kicks at {} per disk per Enskog collision time. \
          Forces in T_0/r, F_AB > 0 repulsion, errors are one standard error (block averaging); the theory is \
          multiplied by the measured T_s/T_0 before comparing (F is proportional to T). phi is the packing \

@@ -276,6 +276,21 @@ fn triples_take_the_pair_forces_from_reference_folders() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     let (f_ab, f_ac) = (pair_force("ab"), pair_force("ac"));
+    // The run folder names the commit of the binary that ran it, and the report the one that wrote it.
+    let command = std::fs::read_to_string(base.join("ab/command")).unwrap();
+    let built = format!(
+        "(grancasimir built at commit {})",
+        grancasimir::BUILD_COMMIT
+    );
+    assert!(command.trim_end().ends_with(&built), "{command}");
+    let report = std::fs::read_to_string(base.join("ab/report.md")).unwrap();
+    assert!(
+        report.contains(&format!(
+            "report written by grancasimir built at commit `{}`",
+            grancasimir::BUILD_COMMIT
+        )),
+        "{report}"
+    );
     let folder = |name: &str| format!("{:?}", base.join(name).to_str().unwrap());
     let triples = format!(
         "pair_phis = []\nstructure_phis = []\ntriple_phis = [0.24]\n{short}pair_references = [{}, {}]\n",
