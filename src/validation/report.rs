@@ -1374,6 +1374,7 @@ mod tests {
     use super::*;
     use crate::geometry::{Configuration, Intruder};
     use crate::theory::casimir::Nonadditivity;
+    use crate::theory::maps::curves::{triple_x_configuration, triple_y_configuration};
 
     /// A finished point with the given per-intruder mean forces (x, y), errors 0.001, and a pair force.
     fn point(forces: &[(&str, f64, f64)], pair_force: Option<(f64, f64)>) -> PointOutcome {
@@ -1410,16 +1411,7 @@ mod tests {
     #[test]
     fn pair_sums_point_away_from_partners_and_count_one_run_once() {
         // The y triple: A at (85, 100), B 30 to its right, D 30 above A (B-D at 30 sqrt 2).
-        let triple_y = Configuration::new(
-            200.0,
-            vec![
-                Intruder::new("A", 85.0, 100.0, 10.0),
-                Intruder::new("B", 115.0, 100.0, 10.0),
-                Intruder::new("D", 85.0, 130.0, 10.0),
-            ],
-            1.0,
-        )
-        .unwrap();
+        let triple_y = triple_y_configuration().unwrap();
         let measured = point(
             &[("A", -0.01, -0.01), ("B", 0.03, -0.01), ("D", -0.01, 0.03)],
             None,
@@ -1457,16 +1449,7 @@ mod tests {
         assert!(rows[0].md_pair_sum.is_some() && rows[1].md_pair_sum.is_none());
         assert!(same_distance(rows[2].missing_distances[0], 1800f64.sqrt()));
         // The x triple: B and C are half the box apart, so their pair force vanishes by symmetry and needs no run.
-        let triple_x = Configuration::new(
-            200.0,
-            vec![
-                Intruder::new("A", 85.0, 100.0, 10.0),
-                Intruder::new("B", 115.0, 100.0, 10.0),
-                Intruder::new("C", 15.0, 100.0, 10.0),
-            ],
-            1.0,
-        )
-        .unwrap();
+        let triple_x = triple_x_configuration().unwrap();
         let far = point(&[], Some((0.005, 0.004)));
         let at = |d: f64| -> Option<SourcedPair<'_>> {
             if same_distance(d, 30.0) {

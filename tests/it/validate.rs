@@ -314,15 +314,17 @@ fn triples_take_the_pair_forces_from_reference_folders() {
     assert!(!out.join("force-vs-phi.png").exists());
     // triples.csv: both triples; on A the pair sum is -F_AB along x (y triple: also along y), and -F_AB + F_AC
     // for the x triple.
+    let data_rows = |csv: &str| -> Vec<Vec<String>> {
+        csv.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
     let csv = std::fs::read_to_string(out.join("triples.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| l.split(',').collect())
-        .collect();
+    let rows = data_rows(&csv);
     assert_eq!(rows.len(), 3, "{csv}");
     assert_eq!(rows[0][..3], ["label", "phi", "md_f_a_x"]);
-    let value = |row: &[&str], k: usize| -> f64 { row[k].parse().unwrap() };
+    let value = |row: &[String], k: usize| -> f64 { row[k].parse().unwrap() };
     for row in &rows[1..] {
         assert_eq!(row.len(), 15, "{row:?}");
         let expected = if row[0].starts_with("triple-x") {
@@ -337,11 +339,7 @@ fn triples_take_the_pair_forces_from_reference_folders() {
     // box from C, a pair force that vanishes by symmetry, so its sum is F_AB; the y triple's B and D have no run at
     // their distance (42.43) and the report names it.
     let csv = std::fs::read_to_string(out.join("triple-intruders.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| l.split(',').collect())
-        .collect();
+    let rows = data_rows(&csv);
     assert_eq!(rows.len(), 7, "{csv}");
     assert_eq!(rows[0][..4], ["label", "phi", "intruder", "md_f_x"]);
     let row = |label: &str, name: &str| {
