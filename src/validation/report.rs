@@ -462,13 +462,35 @@ fn sourced_force(pair: &Option<SourcedPair<'_>>, what: &str) -> ((f64, f64), Str
         Some((p, source)) => (
             p.pair_force
                 .map_or((f64::NAN, f64::NAN), |s| (s.mean, s.standard_error)),
-            format!(
-                "{what} from {source} ({}, {} intervals)",
-                p.label, p.intervals
-            ),
+            format!("{what} from {}", describe_source(p, source)),
         ),
         None => ((f64::NAN, f64::NAN), format!("{what}: none at this phi")),
     }
+}
+
+/// Where a pair force comes from: `source` (`this run` or a folder) with the point's label and intervals.
+fn describe_source(point: &PointOutcome, source: &str) -> String {
+    format!("{source} ({}, {} intervals)", point.label, point.intervals)
+}
+
+/// Pairs of intruders that no line along x or y cuts both of (their minimum-image projections on both axes are
+/// at least the sum of the radii apart), so that the theory's chord rule gives them no force on each other.
+fn theory_blind_pairs(configuration: &crate::geometry::Configuration) -> Vec<[String; 2]> {
+    let list = configuration.intruders();
+    let l = configuration.box_side();
+    let mut blind = Vec::new();
+    for (i, a) in list.iter().enumerate() {
+        for b in &list[i + 1..] {
+            let reach = a.radius + b.radius;
+            let apart = |k: usize| {
+                crate::geometry::minimum_image(a.center[k] - b.center[k], l).abs() >= reach
+            };
+            if apart(0) && apart(1) {
+                blind.push([a.name.clone(), b.name.clone()]);
+            }
+        }
+    }
+    blind
 }
 
 /// Whether two centre distances name the same pair (equal up to rounding: a distance computed from a triple's
@@ -524,7 +546,7 @@ fn intruder_additivity<'a>(
                     PairForceUsed {
                         distance: d,
                         force: (f.mean, f.standard_error),
-                        source: format!("{source} ({}, {} intervals)", p.label, p.intervals),
+                        source: describe_source(p, &source),
                     },
                 ));
             }
@@ -592,20 +614,6 @@ fn compare_triple<'a>(
     let third = pair_at(plan.triple_distances[if y_triple { 0 } else { 1 }]);
     let (intruders, pair_forces) =
         intruder_additivity(&configuration, triple, &theories, t, pair_at);
-    let list = configuration.intruders();
-    let l = configuration.box_side();
-    let mut theory_blind_pairs = Vec::new();
-    for (i, a) in list.iter().enumerate() {
-        for b in &list[i + 1..] {
-            let reach = a.radius + b.radius;
-            let apart = |k: usize| {
-                crate::geometry::minimum_image(a.center[k] - b.center[k], l).abs() >= reach
-            };
-            if apart(0) && apart(1) {
-                theory_blind_pairs.push([a.name.clone(), b.name.clone()]);
-            }
-        }
-    }
     let ((f, se), ab_source) = sourced_force(&ab, "F_AB");
     let ((g, sg), third_source) = sourced_force(&third, if y_triple { "F_AD" } else { "F_AC" });
     // One source named once when the third pair is the A-B point itself (D at the A-B distance).
@@ -686,7 +694,7 @@ fn compare_triple<'a>(
         reading,
         intruders,
         pair_forces,
-        theory_blind_pairs,
+        theory_blind_pairs: theory_blind_pairs(&configuration),
     })
 }
 
