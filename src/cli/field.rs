@@ -9,8 +9,13 @@ use crate::math::contour::segments_to_polyline;
 use crate::math::fixed_points::EquilibriumKind;
 use crate::math::ode::{OdeSettings, StopReason};
 use crate::plot::heatmap::Overlay;
-use crate::plot::vector_field::{draw_field, Arrow, Disk, FieldFigure, MarkedPoint, Marker};
-use crate::theory::maps::field::{compute_field, ring_starts, FieldGrid, FieldMap, PointForce};
+use crate::plot::vector_field::{
+    draw_field, Arrow, Background, Disk, FieldFigure, MarkedPoint, Marker,
+};
+use crate::theory::maps::field::{
+    compute_field, grid_starts, ring_starts, FieldGrid, FieldMap, PointForce, ANGLE_BINS,
+    NEAR_ZERO_OF_MEDIAN,
+};
 use crate::theory::maps::models::TestIntruderField;
 use crate::{Configuration, Error};
 use plotters::style::RGBColor;
@@ -20,6 +25,9 @@ use std::path::{Path, PathBuf};
 /// Where trajectories start.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TrajectoryStarts {
+    /// A regular `--seeds` x `--seeds` grid over the window, outside the excluded zones (plus any `--start`
+    /// points).
+    Grid,
     /// A ring of `--ring-count` points of radius `--ring-radius` around the centroid of the fixed intruders
     /// (plus any `--start` points).
     Ring,
@@ -81,8 +89,11 @@ pub struct Args {
     #[arg(long, value_parser = parse_window)]
     pub range: Option<[f64; 4]>,
     /// Trajectory start points.
-    #[arg(long, value_enum, default_value = "ring")]
+    #[arg(long, value_enum, default_value = "grid")]
     pub trajectories: TrajectoryStarts,
+    /// Seeds per side of the `grid` trajectory starts.
+    #[arg(long, default_value_t = 9)]
+    pub seeds: usize,
     /// Ring radius (r) [default: 0.9 of the half-width of the window].
     #[arg(long)]
     pub ring_radius: Option<f64>,
@@ -121,7 +132,8 @@ impl Default for Args {
             exclusion_factor: 1.5,
             grid: None,
             range: None,
-            trajectories: TrajectoryStarts::Ring,
+            trajectories: TrajectoryStarts::Grid,
+            seeds: 9,
             ring_radius: None,
             ring_count: 48,
             start: None,
@@ -287,6 +299,12 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     // Trajectories stop at the window edge as well as at the exclusion zones.
     let force = |p: [f64; 2]| if inside(p) { field.force(p) } else { None };
     let mut starts = Vec::new();
+    if args.trajectories == TrajectoryStarts::Grid {
+        if !(1..=100).contains(&args.seeds) {
+            return Err(Error::out_of_range("seeds", args.seeds as f64, "1..=100").into());
+        }
+        starts.extend(grid_starts(window, args.seeds, |p| field.force(p).is_some()));
+    }
     if args.trajectories == TrajectoryStarts::Ring {
         let half = 0.5 * (window[1] - window[0]).min(window[3] - window[2]);
         let radius = args.ring_radius.unwrap_or(0.9 * half);
@@ -454,7 +472,10 @@ fn field_header(
         "test intruder radius {} r; excluded where the centre distance to a fixed intruder < {} (R_fixed + R_test); window x in [{}, {}], y in [{}, {}] r; half-extent s = {s} r",
         args.test_radius, args.exclusion_factor, window[0], window[1], window[2], window[3]
     ));
-    h.push("force on the test intruder (f_x, f_y along +x/+y, T_0/r), chord rule of docs/theory.md 6.5 with the fixed intruders as obstacles".into());
+    h.push(format!(
+        "force on the test intruder (f_x, f_y along +x/+y, T_0/r), geometry rule {} of docs/theory.md 6.5 with the fixed intruders as obstacles",
+        resolved.options.geometry.name()
+    ));
     h
 }
 
@@ -550,16 +571,17 @@ fn draw(
     let point = &resolved.point;
     let figure = FieldFigure {
         title: format!(
-            "Test intruder R_t = {} r: phi = {}, alpha = {}, L = {} r ({:.0}% attractive)",
+            "Test intruder R_t = {} r: phi = {}, alpha = {}, L = {} r, {} rule ({:.0}% attractive)",
             args.test_radius,
             point.packing_fraction(),
             point.restitution(),
             resolved.configuration.box_side(),
+            resolved.options.geometry.name(),
             100.0 * map.attractive_fraction
         ),
         x_label: "x / r".into(),
         y_label: "y / r".into(),
-        colourbar_label: "|F| (T_0/r), log scale".into(),
+        colourbar_label: "|F| on the test intruder (T_0/r), log scale".into(),
         x_range: (window[0], window[1]),
         y_range: (window[2], window[3]),
         arrows: &arrows,
@@ -567,6 +589,15 @@ fn draw(
         disks,
         lines,
         points,
+        background: Background {
+            xs: map.grid.xs.clone(),
+            ys: map.grid.ys.clone(),
+            magnitude: map
+                .forces
+                .iter()
+                .map(|row| row.iter().map(|f| f.map(|f| f[0].hypot(f[1]))).collect())
+                .collect(),
+        },
     };
     draw_field(path, &figure)?;
     Ok(())
@@ -585,6 +616,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         map.attractive_fraction,
         map.force_free_fraction
     );
+    println!(
+        "near-zero fraction {:.4} (|F| below {NEAR_ZERO_OF_MEDIAN:e} of the median |F|); directions of F (counts \
+         per 30 degrees from -180): {:?}",
+        map.near_zero_fraction(),
+        map.angle_histogram()
+    );
+    debug_assert_eq!(map.angle_histogram().len(), ANGLE_BINS);
     let count = |k: EquilibriumKind| map.equilibria.iter().filter(|e| e.kind == k).count();
     println!(
         "equilibria: {} (stable {}, unstable {}, saddle {}, degenerate {}; degenerate = one zero eigenvalue, \

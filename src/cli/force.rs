@@ -3,7 +3,9 @@
 
 use crate::io::config::{ConfigFile, StateOverrides};
 use crate::theory::casimir::{pair_force, IntruderForce, PressureTable};
-use crate::theory::{DrivenFluid, KDependence, MeanFreePath, ModelOptions, Normalisation};
+use crate::theory::{
+    DrivenFluid, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,
+};
 use crate::{Configuration, Error, StatePoint};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
@@ -32,6 +34,10 @@ pub struct ModelSwitchFlags {
     /// Mean free path in the cutoff r* = max(2r, l): mean-speed (default) or thermal-speed.
     #[arg(long, value_enum)]
     pub mean_free_path: Option<MeanFreePath>,
+    /// Geometry rule of the force: normal (default; pressure along each surface normal), frames (SSW12's chords
+    /// averaged over every orientation) or axis (SSW12's chords along x and y only; docs/theory.md 6.5).
+    #[arg(long, value_enum)]
+    pub geometry: Option<GeometryRule>,
 }
 
 impl ModelSwitchFlags {
@@ -51,6 +57,9 @@ impl ModelSwitchFlags {
         }
         if let Some(mean_free_path) = self.mean_free_path {
             options.mean_free_path = mean_free_path;
+        }
+        if let Some(geometry) = self.geometry {
+            options.geometry = geometry;
         }
         options
     }

@@ -4,6 +4,7 @@
 //! directions.
 
 pub mod chords;
+pub mod rays;
 
 use crate::error::{Error, Result};
 

@@ -1,5 +1,6 @@
-//! Force-field figures: arrows of equal length coloured by magnitude (log scale), fixed intruders, excluded
-//! zones, trajectories, equilibrium points and outlined subdomains.
+//! Force-field figures: a continuous map of `log10 |F|` under arrows of equal length that show the direction,
+//! fixed intruders, excluded zones, trajectories, equilibrium points and outlined subdomains. Both axes are
+//! lengths, so the plot keeps equal scales (circles are circles).
 
 use super::colour::sequential;
 use super::heatmap::{draw_colourbar, draw_legend, draw_overlays, Overlay};
@@ -79,6 +80,46 @@ pub struct FieldFigure<'a> {
     pub lines: Vec<Overlay>,
     /// Marked points (equilibria, named points).
     pub points: Vec<MarkedPoint>,
+    /// Magnitude map drawn under the arrows: node coordinates and `|F|` at `magnitude[iy][ix]` (`None` where
+    /// excluded). Empty: the arrows carry the colour instead.
+    pub background: Background,
+}
+
+/// A magnitude map on grid nodes (cells centred on the nodes).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Background {
+    /// Node x coordinates (increasing).
+    pub xs: Vec<f64>,
+    /// Node y coordinates (increasing).
+    pub ys: Vec<f64>,
+    /// `magnitude[iy][ix]` (`None` or a non-positive value: not drawn).
+    pub magnitude: Vec<Vec<Option<f64>>>,
+}
+
+impl Background {
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.magnitude
+            .iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .filter(|m| m.is_finite() && *m > 0.0)
+    }
+
+    /// Cell edges around node `i` of `line` (half-way to the neighbours, the outer edges at the end nodes).
+    fn cell(line: &[f64], i: usize) -> (f64, f64) {
+        let lo = if i == 0 {
+            line[0]
+        } else {
+            0.5 * (line[i - 1] + line[i])
+        };
+        let hi = if i + 1 == line.len() {
+            line[i]
+        } else {
+            0.5 * (line[i] + line[i + 1])
+        };
+        (lo, hi)
+    }
 }
 
 fn circle_points(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
@@ -98,29 +139,46 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
+    let root = root.titled(&fig.title, ("sans-serif", 22))?;
     let (w, _) = root.dim_in_pixel();
     let (main, bar) = root.split_horizontally(w.saturating_sub(185));
-    let mut chart = ChartBuilder::on(&main)
-        .caption(&fig.title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(fig.x_range.0..fig.x_range.1, fig.y_range.0..fig.y_range.1)?;
+    // Equal scales: measure the plotting area, then shrink the longer side to the aspect of the data ranges.
+    let build = |area: &DrawingArea<DB, Shift>| {
+        ChartBuilder::on(area)
+            .margin(12)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(fig.x_range.0..fig.x_range.1, fig.y_range.0..fig.y_range.1)
+    };
+    let (pw, ph) = build(&main)?.plotting_area().dim_in_pixel();
+    let aspect = (fig.x_range.1 - fig.x_range.0) / (fig.y_range.1 - fig.y_range.0);
+    let (pw, ph) = (pw as f64, ph as f64);
+    let main = if pw / ph > aspect {
+        let extra = (pw - ph * aspect).max(0.0);
+        main.margin(0, 0, (extra / 2.0) as u32, (extra / 2.0) as u32)
+    } else {
+        let extra = (ph - pw / aspect).max(0.0);
+        main.margin((extra / 2.0) as u32, (extra / 2.0) as u32, 0, 0)
+    };
+    let mut chart = build(&main)?;
     chart
         .configure_mesh()
-        .light_line_style(RGBColor(235, 235, 235))
+        .disable_mesh()
         .x_desc(&fig.x_label)
         .y_desc(&fig.y_label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .draw()?;
-    // Magnitude range on a log scale.
-    let mags: Vec<f64> = fig
-        .arrows
-        .iter()
-        .map(|a| a.vector.0.hypot(a.vector.1))
-        .filter(|m| m.is_finite() && *m > 0.0)
-        .collect();
+    // Magnitude range on a log scale: of the background if there is one, else of the arrows.
+    let mags: Vec<f64> = if fig.background.magnitude.is_empty() {
+        fig.arrows
+            .iter()
+            .map(|a| a.vector.0.hypot(a.vector.1))
+            .filter(|m| m.is_finite() && *m > 0.0)
+            .collect()
+    } else {
+        fig.background.values().collect()
+    };
     let lo = mags.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = mags.iter().cloned().fold(0.0, f64::max);
     let (llo, lhi) = if mags.is_empty() {
@@ -128,6 +186,21 @@ where
     } else {
         (lo.log10(), hi.log10().max(lo.log10() + 1e-9))
     };
+    let shade = |m: f64| sequential((m.log10() - llo) / (lhi - llo));
+    let b = &fig.background;
+    for (iy, row) in b.magnitude.iter().enumerate() {
+        let (y0, y1) = Background::cell(&b.ys, iy);
+        for (ix, m) in row.iter().enumerate() {
+            let Some(m) = m.filter(|m| m.is_finite() && *m > 0.0) else {
+                continue;
+            };
+            let (x0, x1) = Background::cell(&b.xs, ix);
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x0, y0), (x1, y1)],
+                shade(m).filled(),
+            )))?;
+        }
+    }
     for d in &fig.disks {
         let pts = circle_points(d.center, d.radius);
         if d.filled {
@@ -140,7 +213,7 @@ where
                 pts,
                 5,
                 4,
-                RGBColor(120, 120, 120).stroke_width(1),
+                RGBColor(60, 60, 60).stroke_width(1),
             ))?;
         }
     }
@@ -149,8 +222,11 @@ where
         if !(m.is_finite() && m > 0.0) {
             continue;
         }
-        let t = (m.log10() - llo) / (lhi - llo);
-        let c = sequential(t);
+        let c = if b.magnitude.is_empty() {
+            shade(m)
+        } else {
+            RGBColor(20, 20, 20)
+        };
         let (ux, uy) = (a.vector.0 / m, a.vector.1 / m);
         let l = fig.arrow_length;
         let tail = (a.base.0 - 0.5 * l * ux, a.base.1 - 0.5 * l * uy);
@@ -274,6 +350,11 @@ mod tests {
                 marker: Marker::Cross,
                 colour: BLACK,
             }],
+            background: Background {
+                xs: vec![5.0, 15.0, 25.0],
+                ys: vec![5.0, 15.0],
+                magnitude: vec![vec![Some(1e-3), None, Some(2e-3)], vec![Some(5e-4); 3]],
+            },
         };
         let path =
             std::env::temp_dir().join(format!("grancasimir-field-{}.png", std::process::id()));

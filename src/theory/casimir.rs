@@ -38,6 +38,7 @@
 //! # }
 //! ```
 
+pub mod covariant;
 pub mod forces;
 pub mod model;
 pub mod nonadditivity;

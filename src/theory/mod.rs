@@ -12,5 +12,7 @@ pub mod transport;
 pub use fluid::{
     critical_packing_fraction, DrivenFluid, StateTable, StructureFactors, TransportScaling,
 };
-pub use options::{KDependence, MeanFreePath, ModelOptions, Normalisation, TransportModel};
+pub use options::{
+    GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation, TransportModel,
+};
 pub use transport::{ElasticEnskog, Transport, TransportCoefficients};

@@ -45,6 +45,36 @@ pub enum TransportModel {
     ElasticEnskog,
 }
 
+/// How the pressure of the free fluid around an intruder becomes a force when several intruders (and the periodic
+/// images) shape the free space (docs/theory.md section 6.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GeometryRule {
+    /// Proximity-force rule (default): the pressure at each surface point is `p(l)` of the free length `l` of the
+    /// ray along the outward normal to the first obstacle; rotation covariant.
+    #[default]
+    Normal,
+    /// SSW12's chord construction averaged over every orientation of the frame; rotation covariant.
+    Frames,
+    /// SSW12's chord construction along the box axes only, taken literally (the paper's Eq. (2); depends on the
+    /// orientation of the frame: a diagonal pair feels nothing).
+    Axis,
+}
+
+impl GeometryRule {
+    /// Every rule, default first.
+    pub const ALL: [GeometryRule; 3] = [GeometryRule::Normal, GeometryRule::Frames, GeometryRule::Axis];
+
+    /// The name used in configuration files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            GeometryRule::Normal => "normal",
+            GeometryRule::Frames => "frames",
+            GeometryRule::Axis => "axis",
+        }
+    }
+}
+
 /// All model switches, with the defaults of docs/theory.md section 9.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default, rename_all = "snake_case")]
@@ -65,6 +95,8 @@ pub struct ModelOptions {
     pub transport: TransportModel,
     /// Sonine correction `(1 + 3 a_2/16)` of the cooling rate (default false; section 2).
     pub sonine_correction: bool,
+    /// Geometry rule of the force on several intruders: `normal` (default), `frames` or `axis` (section 6.5).
+    pub geometry: GeometryRule,
 }
 
 impl Default for ModelOptions {
@@ -77,6 +109,7 @@ impl Default for ModelOptions {
             mean_free_path: MeanFreePath::MeanSpeed,
             transport: TransportModel::ElasticEnskog,
             sonine_correction: false,
+            geometry: GeometryRule::Normal,
         }
     }
 }
@@ -86,14 +119,15 @@ impl ModelOptions {
     pub fn describe(&self) -> String {
         format!(
             "model={:?} normalisation={:?} subtract_equilibrium={} kick_t_noise={} mean_free_path={:?} \
-             transport={:?} sonine_correction={}",
+             transport={:?} sonine_correction={} geometry={}",
             self.k_dependence,
             self.normalisation,
             self.subtract_equilibrium,
             self.kick_temperature_noise,
             self.mean_free_path,
             self.transport,
-            self.sonine_correction
+            self.sonine_correction,
+            self.geometry.name()
         )
     }
 }

@@ -7,7 +7,7 @@ use grancasimir::theory::casimir::{
     chain, chain_forces, nonadditivity, pair_force, pair_force_at, sign_change_packing_fraction,
     PressureTable, TableSettings,
 };
-use grancasimir::theory::{DrivenFluid, KDependence, ModelOptions, Normalisation};
+use grancasimir::theory::{DrivenFluid, GeometryRule, KDependence, ModelOptions, Normalisation};
 use grancasimir::{Configuration, Intruder, StatePoint};
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -19,10 +19,19 @@ const ROOT_TOLERANCE: f64 = 1e-5;
 /// Forces that vanish by symmetry or at alpha = 1: a few ulps of the largest p_f difference.
 const ZERO_FORCE: f64 = 1e-12;
 
+/// SSW12's own construction (the `axis` geometry rule), which every reference value of docs/theory.md section 7
+/// was computed with; the covariant rules are tested in tests/it/geometry.rs.
+fn axis() -> ModelOptions {
+    ModelOptions {
+        geometry: GeometryRule::Axis,
+        ..Default::default()
+    }
+}
+
 fn options(model: KDependence) -> ModelOptions {
     ModelOptions {
         k_dependence: model,
-        ..Default::default()
+        ..axis()
     }
 }
 
@@ -60,7 +69,7 @@ fn assert_relative(value: f64, expected: f64, what: &str) {
 fn library_example_reference_pair() {
     // The few lines a user writes (also the crate-level example of the README).
     let point = StatePoint::new(0.66, 0.8).unwrap();
-    let fluid = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
+    let fluid = DrivenFluid::new(&point, &axis()).unwrap();
     let config = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
     let table = PressureTable::new(&fluid, config.box_side()).unwrap();
     let forces = table.forces(&config).unwrap();
@@ -89,7 +98,7 @@ fn force_versus_phi_reference_values() {
     assert_relative(force(0.24, 0.8, &small, &c), 0.02052, "L0 F(0.24)");
     let kick = ModelOptions {
         kick_temperature_noise: true,
-        ..Default::default()
+        ..axis()
     };
     assert_relative(force(0.66, 0.8, &kick, &c), -0.1034, "L1-A F(0.66)");
     for (phi, expected) in [
@@ -120,7 +129,7 @@ fn geometry_integral_of_the_small_k_model() {
 #[test]
 fn force_versus_distance_and_box_side() {
     // theory.md 7.5 at phi = 0.24 (L1-B).
-    let full = ModelOptions::default();
+    let full = axis();
     let t200 = table(0.24, 0.8, &full, 200.0);
     for (distance, expected) in [
         (40.0, 0.0141),
@@ -161,7 +170,7 @@ fn force_versus_distance_and_box_side() {
 #[test]
 fn sign_change_packing_fractions() {
     // theory.md 7.4-7.5.
-    let full = ModelOptions::default();
+    let full = axis();
     let phi_c = |config: &Configuration, alpha: f64, opts: &ModelOptions| {
         sign_change_packing_fraction(config, alpha, opts, 0.3, 0.68, ROOT_TOLERANCE).unwrap()
     };
@@ -220,9 +229,9 @@ fn literal_normalisation_and_no_subtraction() {
     let c = reference();
     let literal = ModelOptions {
         normalisation: Normalisation::Literal,
-        ..Default::default()
+        ..axis()
     };
-    let physical = force(0.66, 0.8, &ModelOptions::default(), &c);
+    let physical = force(0.66, 0.8, &axis(), &c);
     let f_literal = force(0.66, 0.8, &literal, &c);
     assert!((f_literal / physical - PI * PI).abs() < 1e-9 * PI * PI);
     assert_digits(f_literal, -0.380, 3, "literal F(0.66)");
@@ -238,7 +247,7 @@ fn literal_normalisation_and_no_subtraction() {
     );
     let unsubtracted = ModelOptions {
         subtract_equilibrium: false,
-        ..Default::default()
+        ..axis()
     };
     assert_digits(
         force(0.66, 0.8, &unsubtracted, &c),
@@ -343,7 +352,7 @@ fn scattered() -> Configuration {
 
 #[test]
 fn translation_and_mirror_invariance() {
-    let t = table(0.3, 0.8, &ModelOptions::default(), 200.0);
+    let t = table(0.3, 0.8, &axis(), 200.0);
     let original = scattered();
     let forces = t.forces(&original).unwrap();
     let scale = forces.iter().map(|f| f.magnitude()).fold(0.0, f64::max);
@@ -384,7 +393,7 @@ fn translation_and_mirror_invariance() {
 
 #[test]
 fn symmetric_configurations_have_symmetric_forces() {
-    let t = table(0.24, 0.8, &ModelOptions::default(), 200.0);
+    let t = table(0.24, 0.8, &axis(), 200.0);
     let pair = t.forces(&reference()).unwrap();
     assert!((pair[0].force[0] + pair[1].force[0]).abs() < ZERO_FORCE);
     let (_, square) = all_configs()
@@ -403,7 +412,7 @@ fn symmetric_configurations_have_symmetric_forces() {
 #[test]
 fn triples_of_ssw12_at_low_density() {
     // theory.md section 8: D on the y axis adds as vectors; C on the x axis lowers F_{A,BC} below F_AB.
-    let t = table(0.24, 0.8, &ModelOptions::default(), 200.0);
+    let t = table(0.24, 0.8, &axis(), 200.0);
     let configs = all_configs();
     let get = |name: &str| configs.iter().find(|(n, _)| n == name).unwrap().1.clone();
     let triple_y = get("triple-y.toml");
@@ -420,7 +429,7 @@ fn triples_of_ssw12_at_low_density() {
 
 #[test]
 fn chains_against_their_pairwise_sums() {
-    let t = table(0.24, 0.8, &ModelOptions::default(), 400.0);
+    let t = table(0.24, 0.8, &axis(), 400.0);
     let points = chain_forces(&t, 8, 30.0, 10.0, 1.0).unwrap();
     assert_eq!(points.len(), 7);
     // n = 2 is the pair itself.
@@ -497,6 +506,8 @@ fn cli_force_on_the_reference_pair() {
     let text = stdout(&[
         "force",
         "data/configs/reference.toml",
+        "--geometry",
+        "axis",
         "--out",
         csv.to_str().unwrap(),
     ]);
@@ -530,10 +541,20 @@ fn cli_force_on_the_reference_pair() {
 }
 
 #[test]
+fn cli_force_default_rule_is_normal() {
+    let text = stdout(&["force", "data/configs/reference.toml"]);
+    assert!(text.contains("geometry=normal"), "{text}");
+    // docs/theory.md section 6.5: normal F(0.66) = -0.01681 (independent cross-check, 1e-4).
+    assert!(text.contains("F_AB = -0.0168"), "{text}");
+}
+
+#[test]
 fn cli_model_flags() {
     let text = stdout(&[
         "force",
         "data/configs/reference.toml",
+        "--geometry",
+        "axis",
         "--model",
         "small-k",
         "--phi",
@@ -543,6 +564,8 @@ fn cli_model_flags() {
     let text = stdout(&[
         "force",
         "data/configs/reference.toml",
+        "--geometry",
+        "axis",
         "--no-subtract-equilibrium",
         "--normalisation",
         "literal",
@@ -554,6 +577,8 @@ fn cli_model_flags() {
     let text = stdout(&[
         "force",
         "data/configs/reference.toml",
+        "--geometry",
+        "axis",
         "--kick-t-noise",
         "--mean-free-path",
         "thermal-speed",
@@ -569,6 +594,8 @@ fn cli_nonadditivity_and_sweep() {
     let text = stdout(&[
         "nonadditivity",
         "data/configs/triple-x.toml",
+        "--geometry",
+        "axis",
         "--target",
         "A",
     ]);
@@ -580,6 +607,8 @@ fn cli_nonadditivity_and_sweep() {
     stdout(&[
         "nonadditivity",
         "data/configs/triple-x.toml",
+        "--geometry",
+        "axis",
         "--target",
         "A",
         "--sweep-x",
@@ -600,6 +629,8 @@ fn cli_nonadditivity_and_sweep() {
     let out = run_cli(&[
         "nonadditivity",
         "data/configs/triple-x.toml",
+        "--geometry",
+        "axis",
         "--target",
         "Z",
     ]);
@@ -700,7 +731,7 @@ const SURFACE_QUADRATURE: f64 = 1e-8;
 #[test]
 fn surface_quadrature_is_converged() {
     let point = StatePoint::new(0.3, 0.8).unwrap();
-    let fluid = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
+    let fluid = DrivenFluid::new(&point, &axis()).unwrap();
     let many = TableSettings {
         surface_nodes: 256,
         ..Default::default()

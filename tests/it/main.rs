@@ -2,6 +2,7 @@
 
 mod common;
 mod forces;
+mod geometry;
 mod maps;
 mod md;
 mod reproduce;

@@ -1,6 +1,7 @@
-//! Forces on the intruders of a configuration from the tabulated `p_f` (docs/theory.md sections 6.3 and 6.5).
+//! Forces on the intruders of a configuration from the tabulated `p_f` (docs/theory.md sections 6.3 and 6.5), by
+//! the table's [`GeometryRule`]: `normal` and `frames` in the [`covariant`](super::covariant) module, `axis` here.
 //!
-//! For intruder `i` and the axis `x` (likewise `y` with vertical chords):
+//! The `axis` rule, for intruder `i` and the axis `x` (likewise `y` with vertical chords):
 //! ```text
 //! F_x = int_{-R}^{R} ds [ p_f(D_backward(s)) - p_f(D_forward(s)) ]
 //! ```
@@ -21,6 +22,7 @@ use super::PressureTable;
 use crate::error::{Error, Result};
 use crate::geometry::chords::{breakpoints, Axis};
 use crate::geometry::{minimum_image, Configuration};
+use crate::theory::GeometryRule;
 
 /// The force on one intruder (Cartesian components along `+x` and `+y`, in T_0/r).
 #[derive(Debug, Clone, PartialEq)]
@@ -60,10 +62,7 @@ impl PressureTable {
                     name: intruder.name.clone(),
                     center: intruder.center,
                     radius: intruder.radius,
-                    force: [
-                        self.axis_force(configuration, i, Axis::X),
-                        self.axis_force(configuration, i, Axis::Y),
-                    ],
+                    force: self.force_unchecked(configuration, i),
                 }
             })
             .collect())
@@ -82,10 +81,19 @@ impl PressureTable {
                 format!("0 <= index < {}", configuration.intruders().len()),
             ));
         }
-        Ok([
-            self.axis_force(configuration, index, Axis::X),
-            self.axis_force(configuration, index, Axis::Y),
-        ])
+        Ok(self.force_unchecked(configuration, index))
+    }
+
+    /// The force on intruder `index` by the table's geometry rule (index and box already checked).
+    fn force_unchecked(&self, configuration: &Configuration, index: usize) -> [f64; 2] {
+        match self.geometry() {
+            GeometryRule::Axis => [
+                self.axis_force(configuration, index, Axis::X),
+                self.axis_force(configuration, index, Axis::Y),
+            ],
+            GeometryRule::Normal => self.normal_force(configuration, index),
+            GeometryRule::Frames => self.frames_force(configuration, index),
+        }
     }
 
     fn check_box(&self, configuration: &Configuration) -> Result<()> {
@@ -213,6 +221,8 @@ mod tests {
     /// theory.md 6.4 gives I_geo to 5 significant digits: half a unit of the last digit.
     const GEOMETRY_DIGITS: f64 = 0.0005;
 
+    // These tests check the axis rule (the covariant rules: tests/it/geometry.rs).
+
     /// Level-0 geometry integral `I_geo = -pi^2 F_AB / G2` with `G2 = 1`, `r* = 2` (theory.md 6.4).
     fn geometry_integral(box_side: f64, distance: f64, settings: TableSettings) -> f64 {
         let g = PowerLawIntegrand {
@@ -221,7 +231,8 @@ mod tests {
         };
         let table =
             PressureTable::from_integrand(&g, 2.0, box_side, Normalisation::Physical, settings)
-                .unwrap();
+                .unwrap()
+                .with_geometry(GeometryRule::Axis);
         let config = Configuration::reference_pair(box_side, 10.0, distance).unwrap();
         -PI * PI * pair_force(&table, &config).unwrap()
     }
@@ -262,6 +273,7 @@ mod tests {
             TableSettings::default(),
         )
         .unwrap()
+        .with_geometry(GeometryRule::Axis)
     }
 
     #[test]
@@ -370,7 +382,11 @@ mod tests {
         // B partly cuts A's horizontal lines: the split at the tangent keeps the quadrature accurate.
         let g = |k: f64| -1.0 / (k * k);
         let build =
-            |s| PressureTable::from_integrand(&g, 2.0, 200.0, Normalisation::Physical, s).unwrap();
+            |s| {
+                PressureTable::from_integrand(&g, 2.0, 200.0, Normalisation::Physical, s)
+                    .unwrap()
+                    .with_geometry(GeometryRule::Axis)
+            };
         let c = Configuration::new(
             200.0,
             vec![

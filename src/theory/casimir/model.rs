@@ -64,7 +64,7 @@ impl RadialIntegrand for ModelIntegrand<'_> {
 }
 
 impl PressureTable {
-    /// Tabulate `p_f` for the driven fluid `fluid` (its model switches and cutoff `r*`) in a box of side
+    /// Tabulate `p_f` for the driven fluid `fluid` (its model switches, geometry rule and cutoff `r*`) in a box of side
     /// `box_side`, with the default node counts.
     ///
     /// # Errors
@@ -89,5 +89,6 @@ impl PressureTable {
             fluid.options().normalisation,
             settings,
         )
+        .map(|table| table.with_geometry(fluid.options().geometry))
     }
 }

@@ -30,7 +30,7 @@
 
 use crate::error::{Error, Result};
 use crate::math::quadrature::GaussLegendre;
-use crate::theory::Normalisation;
+use crate::theory::{GeometryRule, Normalisation};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -118,6 +118,7 @@ pub struct PressureTable {
     box_side: f64,
     cutoff_length: f64,
     normalisation: Normalisation,
+    geometry: GeometryRule,
     prefactor: f64,
     settings: TableSettings,
     log_k_min: f64,
@@ -133,7 +134,8 @@ pub struct PressureTable {
 }
 
 impl PressureTable {
-    /// Tabulate `p_f` for `integrand`, cutoff `r* = cutoff_length` and box side `L = box_side` (lengths in r).
+    /// Tabulate `p_f` for `integrand`, cutoff `r* = cutoff_length` and box side `L = box_side` (lengths in r), with
+    /// the default geometry rule ([`PressureTable::with_geometry`] sets another).
     ///
     /// # Errors
     /// A non-positive or non-finite length, `r* >= L`, node counts of zero, or a non-finite integrand value.
@@ -238,6 +240,7 @@ impl PressureTable {
             box_side,
             cutoff_length,
             normalisation,
+            geometry: GeometryRule::default(),
             prefactor,
             settings,
             log_k_min,
@@ -263,6 +266,16 @@ impl PressureTable {
     /// Node counts.
     pub fn settings(&self) -> TableSettings {
         self.settings
+    }
+    /// The geometry rule by which [`PressureTable::forces`](crate::theory::casimir::PressureTable::forces) turns
+    /// `p_f` into forces (docs/theory.md section 6.5).
+    pub fn geometry(&self) -> GeometryRule {
+        self.geometry
+    }
+    /// The same table with another geometry rule (the tabulated `p_f` does not depend on it).
+    pub fn with_geometry(mut self, geometry: GeometryRule) -> Self {
+        self.geometry = geometry;
+        self
     }
 
     /// `p_f(D)` for a free chord of length `D` (2D pressure, T_0/r^2; docs/theory.md section 6.3): 0 for

@@ -71,6 +71,70 @@ pub struct FieldMap {
     pub trajectories: Vec<Trajectory>,
 }
 
+/// Bins of [`FieldMap::angle_histogram`] (30 degrees each).
+pub const ANGLE_BINS: usize = 12;
+
+/// A node counts as force-free in [`FieldMap::near_zero_fraction`] when `|F|` is below this fraction of the
+/// median `|F|` over the non-excluded nodes.
+pub const NEAR_ZERO_OF_MEDIAN: f64 = 1e-3;
+
+impl FieldMap {
+    fn magnitudes(&self) -> Vec<f64> {
+        self.forces
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|f| f[0].hypot(f[1]))
+            .collect()
+    }
+
+    /// Fraction of the non-excluded nodes where `|F|` is below [`NEAR_ZERO_OF_MEDIAN`] times the median `|F|`:
+    /// near zero only at isolated points (symmetry points, equilibria) for a rotation-covariant rule, on whole
+    /// areas for the `axis` rule (docs/theory.md section 6.5). 0 for a field without nodes.
+    pub fn near_zero_fraction(&self) -> f64 {
+        let mut m = self.magnitudes();
+        if m.is_empty() {
+            return 0.0;
+        }
+        m.sort_by(f64::total_cmp);
+        let median = m[m.len() / 2];
+        m.iter().filter(|&&v| v < NEAR_ZERO_OF_MEDIAN * median).count() as f64 / m.len() as f64
+    }
+
+    /// Directions of the force over the non-excluded nodes with `|F| > 0`: counts in [`ANGLE_BINS`] bins of 30
+    /// degrees, bin `k` holding `atan2(F_y, F_x)` in `[-180 + 30 k, -150 + 30 k)` degrees.
+    pub fn angle_histogram(&self) -> [usize; ANGLE_BINS] {
+        let mut bins = [0; ANGLE_BINS];
+        for f in self.forces.iter().flatten().flatten() {
+            if f[0] == 0.0 && f[1] == 0.0 {
+                continue;
+            }
+            let degrees = f[1].atan2(f[0]).to_degrees();
+            let k = (((degrees + 180.0) / 30.0).floor() as usize).min(ANGLE_BINS - 1);
+            bins[k] += 1;
+        }
+        bins
+    }
+}
+
+/// Start points on a regular `count x count` grid over `window = [x0, x1, y0, y1]` (cell centres), keeping those
+/// where `allowed` holds (outside the excluded zones).
+pub fn grid_starts(window: [f64; 4], count: usize, allowed: impl Fn([f64; 2]) -> bool) -> Vec<[f64; 2]> {
+    let mut starts = Vec::with_capacity(count * count);
+    for iy in 0..count {
+        for ix in 0..count {
+            let p = [
+                window[0] + (window[1] - window[0]) * (ix as f64 + 0.5) / count as f64,
+                window[2] + (window[3] - window[2]) * (iy as f64 + 0.5) / count as f64,
+            ];
+            if allowed(p) {
+                starts.push(p);
+            }
+        }
+    }
+    starts
+}
+
 /// The force on the test intruder at a named point (the form of SSW12 Table 1).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PointForce {

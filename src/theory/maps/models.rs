@@ -118,10 +118,19 @@ impl<'a> TestIntruderField<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::theory::GeometryRule;
+
+    /// The reference values of these tests are those of SSW12's own (axis) construction.
+    fn axis() -> ModelOptions {
+        ModelOptions {
+            geometry: GeometryRule::Axis,
+            ..Default::default()
+        }
+    }
 
     #[test]
     fn reference_pair_model_gives_the_reference_force() {
-        let model = ReferencePairModel::reference(ModelOptions::default());
+        let model = ReferencePairModel::reference(axis());
         let table = model.prepare(0.66, 0.8).unwrap();
         let f = model.pair_force(&table, 30.0).unwrap();
         assert!((f / -0.0385 - 1.0).abs() < 1e-3, "{f}");
@@ -130,7 +139,7 @@ mod tests {
     #[test]
     fn test_intruder_next_to_one_fixed_intruder_feels_the_pair_force() {
         let point = StatePoint::new(0.24, 0.8).unwrap();
-        let fluid = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
+        let fluid = DrivenFluid::new(&point, &axis()).unwrap();
         let table = PressureTable::new(&fluid, 200.0).unwrap();
         let fixed =
             Configuration::new(200.0, vec![Intruder::new("A", 85.0, 100.0, 10.0)], 1.0).unwrap();
