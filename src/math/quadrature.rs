@@ -2,9 +2,9 @@
 //! polynomials, cached per order) and a checked wrapper around the adaptive double-exponential rule of the
 //! `quadrature` crate.
 //!
-//! The `quadrature` crate (0.1.2) silently replaces non-finite integrand values by zero and has no failure flag
-//! (docs/crates.md); [`integrate_adaptive`] records non-finite values and compares the crate's error estimate with
-//! the requested tolerance, and returns an [`Error::Numerical`] when either check fails.
+//! The `quadrature` crate (0.1.2) silently replaces non-finite integrand values by zero and has no failure flag;
+//! [`integrate_adaptive`] records non-finite values and compares the crate's error estimate with the requested
+//! tolerance, and returns an [`Error::Numerical`] when either check fails.
 
 use crate::error::{Error, Result};
 use std::cell::Cell;
