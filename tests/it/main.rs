@@ -1,6 +1,7 @@
 //! The one integration-test binary: public API and the real binary.
 
 mod common;
+mod docs;
 mod forces;
 mod maps;
 mod md;
