@@ -52,6 +52,11 @@ pub struct Args {
         conflicts_with_all = ["full", "quick", "out", "plan", "minutes", "target_error", "replicas", "seed", "force"]
     )]
     pub resume: Option<PathBuf>,
+    /// Compare the geometry rules (docs/theory.md 6.5) with the MD forces on every intruder of these run folders
+    /// (`validate` or `md` folders, comma-separated) instead of running a plan: writes geometry.md,
+    /// geometry.csv and geometry-fits.csv to --out and prints the report.
+    #[arg(long, value_name = "DIR,...", value_delimiter = ',', conflicts_with_all = ["full", "quick", "plan", "rebuild", "resume"])]
+    pub compare_geometry: Option<Vec<PathBuf>>,
 }
 
 /// The plan and mode saved in the run folder `dir`.
@@ -113,6 +118,57 @@ fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
         crate::validation::report::markdown(&plan, &outcome, &report, &provenance)
     );
     eprintln!("rebuilt {} files in {}", files.len(), dir.display());
+    Ok(())
+}
+
+/// The geometry comparison of `sources`, printed and written to `out` if given.
+fn compare_geometry(sources: &[PathBuf], out: Option<&std::path::Path>) -> anyhow::Result<()> {
+    use crate::validation::geometry::GeometryComparison;
+    let comparison = GeometryComparison::new(sources)?;
+    let markdown = format!(
+        "# Geometry rules against the MD\n\nCommand `{}`, {}.\n\n{}",
+        this_command(),
+        utc_now(),
+        comparison.markdown()
+    );
+    println!("{markdown}");
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let path = dir.join("geometry.md");
+        std::fs::write(&path, &markdown).map_err(|e| Error::io(&path, e))?;
+        let header = vec![
+            "geometry rules against the MD: per intruder, MD force (T_0/r, block standard errors) and the theory at T_s under each rule (docs/theory.md 6.5)".to_string(),
+        ];
+        let columns = GeometryComparison::columns();
+        let columns: Vec<&str> = columns.iter().map(String::as_str).collect();
+        crate::io::csv_out::write_text_table(
+            Some(&dir.join("geometry.csv")),
+            &header,
+            &columns,
+            &comparison.rows(),
+        )?;
+        let fits: Vec<Vec<String>> = comparison
+            .fits
+            .iter()
+            .map(|f| {
+                vec![
+                    f.rule.name().to_string(),
+                    f.components.to_string(),
+                    f.chi2_physical.to_string(),
+                    f.amplitude.0.to_string(),
+                    f.amplitude.1.to_string(),
+                    f.chi2_fitted.to_string(),
+                ]
+            })
+            .collect();
+        crate::io::csv_out::write_text_table(
+            Some(&dir.join("geometry-fits.csv")),
+            &["chi^2 of each geometry rule against every MD force component: at A = 1 and with one fitted amplitude A".to_string()],
+            &["rule", "components", "chi2_physical", "amplitude", "amplitude_error", "chi2_fitted"],
+            &fits,
+        )?;
+        eprintln!("wrote geometry.md, geometry.csv, geometry-fits.csv in {}", dir.display());
+    }
     Ok(())
 }
 
@@ -220,6 +276,9 @@ fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf, Vec<Re
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = &args.rebuild {
         return rebuild(dir);
+    }
+    if let Some(sources) = &args.compare_geometry {
+        return compare_geometry(sources, args.out.as_deref());
     }
     let (plan, mode, dir, references, command) = match &args.resume {
         Some(dir) => {

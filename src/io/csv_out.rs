@@ -29,7 +29,8 @@ pub fn write_table(
     write_text_table(out, header_lines, columns, &cells)
 }
 
-/// As [`write_table`] with cells already formatted (names, mixed types). The parent folder of a file is created.
+/// As [`write_table`] with cells already formatted (names, mixed types), quoted where needed (`csv::Writer`).
+/// The parent folder of a file is created.
 ///
 /// # Errors
 /// The file (or stdout) cannot be written.
@@ -45,12 +46,17 @@ pub fn write_text_table(
         text.push_str(line);
         text.push('\n');
     }
-    text.push_str(&columns.join(","));
-    text.push('\n');
+    // Through csv::Writer, so that a cell holding a comma or a quote is quoted and every row keeps its fields.
+    let mut writer = csv::WriterBuilder::new().from_writer(Vec::new());
+    let csv_error = |e: csv::Error| Error::invalid("csv", e.to_string());
+    writer.write_record(columns).map_err(csv_error)?;
     for row in rows {
-        text.push_str(&row.join(","));
-        text.push('\n');
+        writer.write_record(row).map_err(csv_error)?;
     }
+    let body = writer
+        .into_inner()
+        .map_err(|e| Error::invalid("csv", e.to_string()))?;
+    text.push_str(&String::from_utf8_lossy(&body));
     match out {
         Some(path) => {
             if let Some(parent) = path.parent() {
