@@ -7,7 +7,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A numeric parameter outside its valid range.
-    #[error("parameter `{name}` = {value} is out of range: expected {range}")]
+    #[error("parameter `{name}` = {} is out of range: expected {range}", show_value(*.value))]
     OutOfRange {
         /// Parameter name as the user spells it (CLI flag or config key).
         name: String,
@@ -58,6 +58,28 @@ pub enum Error {
         /// The folder.
         path: PathBuf,
     },
+    /// An output folder that `--force` must not replace: not a folder the project wrote.
+    #[error(
+        "output folder {path} was not written by grancasimir ({reason}); --force only replaces grancasimir's own \
+         run folders and never deletes anything else: move it away yourself or choose another --out"
+    )]
+    ForeignFolder {
+        /// The folder.
+        path: PathBuf,
+        /// Why it is not the project's.
+        reason: String,
+    },
+    /// A run folder another live process writes into.
+    #[error(
+        "run folder {path} is in use by process {pid} (lock file {path}/.lock); wait for it to finish, or stop \
+         it; if no such process runs, remove the lock file"
+    )]
+    Locked {
+        /// The folder.
+        path: PathBuf,
+        /// The process holding the lock.
+        pid: u32,
+    },
     /// A checkpoint that cannot be read or does not match the run.
     #[error("checkpoint {path}: {message}")]
     Checkpoint {
@@ -85,6 +107,15 @@ pub enum Error {
     /// A CSV writing error.
     #[error("CSV error: {0}")]
     Csv(#[from] csv::Error),
+}
+
+/// A value as a message shows it: shortest round trip, in exponent form when very large or very small.
+fn show_value(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Crate-wide result alias.

@@ -124,8 +124,8 @@ impl StatePoint {
         }
         match self.driving {
             Driving::Strength(xi) => {
-                if !(xi.is_finite() && xi > 0.0) {
-                    return Err(Error::out_of_range("xi", xi, "xi > 0 (finite)"));
+                if !(xi.is_finite() && xi > 0.0 && (1e-50..=1e50).contains(&xi)) {
+                    return Err(Error::out_of_range("xi", xi, "1e-50 <= xi <= 1e50"));
                 }
                 if alpha == 1.0 {
                     return Err(Error::invalid(
@@ -135,11 +135,11 @@ impl StatePoint {
                 }
             }
             Driving::Temperature(t) => {
-                if !(t.is_finite() && t > 0.0) {
+                if !(t.is_finite() && (1e-50..=1e50).contains(&t)) {
                     return Err(Error::out_of_range(
                         "temperature",
                         t,
-                        "temperature > 0 (finite)",
+                        "1e-50 <= temperature <= 1e50",
                     ));
                 }
             }

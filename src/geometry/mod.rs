@@ -91,10 +91,10 @@ impl Configuration {
                     ));
                 }
             }
-            if 2.0 * a.radius + min_gap > box_side {
+            if 2.0 * a.radius + min_gap >= box_side {
                 return Err(Error::Geometry(format!(
                     "intruder {} (radius {}) does not fit in the periodic box of side {box_side}: it would touch \
-                     its own image (need 2 R + 2 r <= L)",
+                     its own image (need L > 2 R + 2 r)",
                     a.name, a.radius
                 )));
             }

@@ -140,6 +140,10 @@ impl Grid {
             ));
         }
         let width = box_side / per_side as f64;
+        let sub = (width / (std::f64::consts::SQRT_2 * disk_radius) + 1e-9).ceil();
+        let slots =
+            (per_side * per_side) as f64 * ((sub * sub + 2.0).max(FAST_CAPACITY as f64) + 2.0);
+        check_memory("box_side", slots * 4.0)?;
         let mut bounds: Vec<f64> = (0..=per_side).map(|k| k as f64 * width).collect();
         bounds[per_side] = box_side;
         // Pigeonhole: sub-squares of side < sqrt(2) r hold at most one centre; margin for rounding.
@@ -430,6 +434,39 @@ pub struct Engine {
     kick_buffer: Vec<[f64; 2]>,
 }
 
+/// Memory per disk of a state (disk, event, queue entries, cell slots, scratch of the re-prediction and of the
+/// initial placement), generously rounded up.
+const BYTES_PER_DISK: f64 = 1024.0;
+
+/// The memory this machine can give (`MemAvailable`), or 8 GiB where it cannot be read.
+fn available_memory() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find_map(|l| l.strip_prefix("MemAvailable:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        })
+        .map(|kb| kb * 1024.0)
+        .unwrap_or(8.0 * (1u64 << 30) as f64)
+}
+
+/// Refuse a state needing `bytes` beyond the available memory, naming the parameter that sets the size.
+fn check_memory(name: &str, bytes: f64) -> Result<()> {
+    let available = available_memory();
+    if bytes > available {
+        return Err(Error::invalid(
+            name,
+            format!(
+                "the system would need about {:.2} GiB of memory, more than the {:.2} GiB available",
+                bytes / (1u64 << 30) as f64,
+                available / (1u64 << 30) as f64
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Re-sort the disks by cell every this many disk-disk collisions per disk (keeps the stencil in cache; the
 /// cost, one re-prediction of every disk, is below 1 % of the run).
 const RESORT_COLLISIONS_PER_DISK: u64 = 20;
@@ -464,6 +501,7 @@ impl Engine {
         if count >= u32::MAX as usize / 2 {
             return Err(Error::out_of_range("phi", phi, "fewer than 2^31 disks"));
         }
+        check_memory("phi", count as f64 * BYTES_PER_DISK)?;
         let temperature = point.mean_field_temperature();
         let omega = point.enskog_collision_frequency(temperature);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
@@ -1267,6 +1305,184 @@ impl Engine {
         self.counters.kicks += n as u64;
         self.next_global_kick += dt;
         self.rebuild_events();
+    }
+
+    /// Check a state read from a file before anything else touches it: every number finite and in range, every
+    /// index (disk, intruder, cell, queue slot) in range, every disk listed exactly once in the cell it records,
+    /// the cell list the one `cell_width` (in `r`) gives, and the queue holding every disk's event time. After
+    /// this, [`Engine::validate_state`] and the event loop index nothing out of range.
+    ///
+    /// # Errors
+    /// A message naming the first field found wrong.
+    pub fn check_restored(&self, cell_width: f64) -> std::result::Result<(), String> {
+        let finite = |name: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} is not finite"))
+            }
+        };
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} is not a positive number"))
+            }
+        };
+        positive("box_side", self.box_side)?;
+        positive("disk_radius", self.disk_radius)?;
+        positive("disk_mass", self.disk_mass)?;
+        if self.contact != 2.0 * self.disk_radius {
+            return Err(format!(
+                "contact = {} is not twice the disk radius",
+                self.contact
+            ));
+        }
+        for (name, a) in [
+            ("restitution", self.restitution),
+            ("wall_restitution", self.wall_restitution),
+        ] {
+            if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+                return Err(format!("{name} = {a} is outside (0, 1]"));
+            }
+        }
+        if !(self.collapse_time.is_finite() && self.collapse_time >= 0.0) {
+            return Err(format!(
+                "collapse_time = {} is not >= 0",
+                self.collapse_time
+            ));
+        }
+        if !(self.driving_strength.is_finite() && self.driving_strength >= 0.0) {
+            return Err(format!(
+                "driving_strength = {} is not >= 0",
+                self.driving_strength
+            ));
+        }
+        positive("kick_rate", self.kick_rate)?;
+        finite("next_global_kick", self.next_global_kick)?;
+        if !(self.time.is_finite() && self.time >= 0.0) {
+            return Err(format!("time = {} is not >= 0", self.time));
+        }
+        finite("virial", self.virial)?;
+        for (k, o) in self.intruders.iter().enumerate() {
+            finite(&format!("intruder {k} x"), o.center[0])?;
+            finite(&format!("intruder {k} y"), o.center[1])?;
+            positive(&format!("intruder {k} contact"), o.contact)?;
+        }
+        if self.intruder_impulse.len() != self.intruders.len() {
+            return Err(format!(
+                "{} intruder impulses for {} intruders",
+                self.intruder_impulse.len(),
+                self.intruders.len()
+            ));
+        }
+        for (k, p) in self.intruder_impulse.iter().enumerate() {
+            finite(&format!("intruder {k} impulse"), p[0])?;
+            finite(&format!("intruder {k} impulse"), p[1])?;
+        }
+        let n = self.disks.len();
+        if !(2..u32::MAX as usize / 2).contains(&n) {
+            return Err(format!("{n} disks"));
+        }
+        let grid = Grid::new(
+            self.box_side,
+            cell_width * self.disk_radius,
+            self.disk_radius,
+            &self.intruders,
+        )
+        .map_err(|e| format!("the cell list cannot be rebuilt: {e}"))?;
+        let g = &self.grid;
+        if g.per_side != grid.per_side
+            || g.bounds != grid.bounds
+            || g.capacity != grid.capacity
+            || g.obstacle_start != grid.obstacle_start
+            || g.obstacles != grid.obstacles
+        {
+            return Err(
+                "the cell list differs from the one the box, the cell width and the intruders give"
+                    .into(),
+            );
+        }
+        let per_side = g.per_side;
+        for (i, d) in self.disks.iter().enumerate() {
+            for (name, v) in [
+                ("x", d.x),
+                ("y", d.y),
+                ("vx", d.vx),
+                ("vy", d.vy),
+                ("time", d.time),
+                ("last_collision", d.last_collision),
+                ("next_kick", d.next_kick),
+            ] {
+                finite(&format!("disk {i} {name}"), v)?;
+            }
+            if d.cell_x as usize >= per_side || d.cell_y as usize >= per_side {
+                return Err(format!(
+                    "disk {i} records cell ({}, {}) of a {per_side} x {per_side} grid",
+                    d.cell_x, d.cell_y
+                ));
+            }
+        }
+        let cells = per_side * per_side;
+        if g.members.len() != cells * (g.capacity + 1) {
+            return Err(format!("cell list holds {} slots", g.members.len()));
+        }
+        let mut seen = vec![false; n];
+        for c in 0..cells {
+            let base = c * (g.capacity + 1);
+            let count = g.members[base] as usize;
+            if count > g.capacity {
+                return Err(format!(
+                    "cell {c} lists {count} disks (capacity {})",
+                    g.capacity
+                ));
+            }
+            // Every slot, counted or not: the fast gather reads unused slots (and discards them).
+            for (slot, &m) in g.members[base + 1..base + 1 + g.capacity]
+                .iter()
+                .enumerate()
+            {
+                let m = m as usize;
+                if m >= n {
+                    return Err(format!("cell {c} slot {slot} holds disk {m} of {n}"));
+                }
+                if slot < count {
+                    if seen[m] {
+                        return Err(format!("disk {m} is listed twice in the cell list"));
+                    }
+                    seen[m] = true;
+                    if self.cell_index(m) != c {
+                        return Err(format!("disk {m} listed in cell {c} but records another"));
+                    }
+                }
+            }
+        }
+        if let Some(m) = seen.iter().position(|&s| !s) {
+            return Err(format!("disk {m} is in no cell"));
+        }
+        if self.events.len() != n {
+            return Err(format!("{} events for {n} disks", self.events.len()));
+        }
+        for (i, e) in self.events.iter().enumerate() {
+            finite(&format!("event {i} time"), e.time)?;
+            finite(&format!("event {i} candidate_time"), e.candidate_time)?;
+            let partner_ok = match e.kind {
+                EventKind::Disk => (e.partner as usize) < n,
+                EventKind::Intruder => (e.partner as usize) < self.intruders.len(),
+                _ => true,
+            };
+            let candidate_ok = (e.candidate_partner as usize) < n
+                || (e.candidate_partner == NO_PARTNER && e.candidate_time >= NEVER);
+            if !partner_ok || !candidate_ok {
+                return Err(format!(
+                    "event {i} names partner {} or candidate {} out of range",
+                    e.partner, e.candidate_partner
+                ));
+            }
+        }
+        let times: Vec<f64> = self.events.iter().map(|e| e.time).collect();
+        self.queue.check_restored(&times)?;
+        Ok(())
     }
 
     /// Check the invariants: every disk inside the box and inside its cell, no disk-disk or disk-intruder

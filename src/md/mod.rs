@@ -131,28 +131,43 @@ impl MdSettings {
     /// [`Error::OutOfRange`] for a non-positive `tau` or `kick_rate`, a negative `warmup` or `collapse_time`,
     /// a `wall_restitution` outside `(0, 1]`, a `cell_width` below 2, `max_mode` above 64 or zero intervals.
     pub fn validate(&self) -> Result<()> {
-        if !(self.tau.is_finite() && self.tau > 0.0) {
+        if !(self.tau.is_finite() && self.tau > 0.0 && self.tau <= MAX_COLLISIONS_PER_DISK) {
             return Err(Error::out_of_range(
                 "tau",
                 self.tau,
-                "tau > 0 (collisions per disk per interval)",
+                "0 < tau <= 1e7 (collisions per disk per interval)",
             ));
         }
-        if self.intervals == 0 {
-            return Err(Error::out_of_range("intervals", 0.0, "intervals >= 1"));
+        if self.intervals == 0 || self.intervals > MAX_INTERVALS {
+            return Err(Error::out_of_range(
+                "intervals",
+                self.intervals as f64,
+                "1 <= intervals <= 1e8",
+            ));
         }
-        if !(self.warmup.is_finite() && self.warmup >= 0.0) {
+        if !(self.warmup.is_finite()
+            && self.warmup >= 0.0
+            && self.warmup <= MAX_COLLISIONS_PER_DISK)
+        {
             return Err(Error::out_of_range(
                 "warmup",
                 self.warmup,
-                "warmup >= 0 (collisions per disk)",
+                "0 <= warmup <= 1e7 (collisions per disk)",
             ));
         }
-        if !(self.kick_rate.is_finite() && self.kick_rate > 0.0) {
+        if !(self.kick_rate.is_finite() && self.kick_rate > 0.0 && self.kick_rate <= MAX_KICK_RATE)
+        {
             return Err(Error::out_of_range(
                 "kick_rate",
                 self.kick_rate,
-                "kick_rate > 0 (kicks per disk per Enskog collision time)",
+                "0 < kick_rate <= 1000 (kicks per disk per Enskog collision time)",
+            ));
+        }
+        if self.samples > MAX_SAMPLES {
+            return Err(Error::out_of_range(
+                "samples",
+                self.samples as f64,
+                "0 <= samples <= 10000 (per interval)",
             ));
         }
         if let Some(a) = self.wall_restitution {
@@ -185,13 +200,57 @@ impl MdSettings {
                 "cell_width >= 2 (one disk diameter, in r)",
             ));
         }
-        if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes > 0.0) {
+        if !(self.checkpoint_minutes.is_finite()
+            && self.checkpoint_minutes > 0.0
+            && self.checkpoint_minutes <= MINUTES_PER_YEAR)
+        {
             return Err(Error::out_of_range(
                 "checkpoint_minutes",
                 self.checkpoint_minutes,
-                "checkpoint_minutes > 0",
+                "0 < checkpoint_minutes <= 525600 (a year)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Check that a run of `disks` disks with these settings ends within a year at an optimistic
+    /// [`FAST_EVENTS_PER_SECOND`]: warm-up (with its up to 200 settling collisions per disk) and intervals, each
+    /// collision with its share of kicks.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `intervals`, saying how many events and how long the run would need.
+    pub fn check_budget(&self, disks: usize) -> Result<()> {
+        let per_disk = self.warmup + 200.0 + self.intervals as f64 * self.tau;
+        let events = per_disk * disks as f64 / 2.0 * (1.0 + self.kick_rate);
+        let seconds = events / FAST_EVENTS_PER_SECOND;
+        if seconds > MINUTES_PER_YEAR * 60.0 {
+            return Err(Error::invalid(
+                "intervals",
+                format!(
+                    "intervals = {} of tau = {} collisions per disk (warm-up {}, kick_rate {}) on {disks} disks \
+                     would need about {events:.3e} events, {:.1} years at {FAST_EVENTS_PER_SECOND:.0e} events per \
+                     second; the limit is a year: reduce intervals, tau, warmup or kick_rate",
+                    self.intervals,
+                    self.tau,
+                    self.warmup,
+                    self.kick_rate,
+                    seconds / (MINUTES_PER_YEAR * 60.0)
+                ),
             ));
         }
         Ok(())
     }
 }
+
+/// Upper bound of `tau` and `warmup` (collisions per disk).
+pub const MAX_COLLISIONS_PER_DISK: f64 = 1e7;
+/// Upper bound of `intervals`.
+pub const MAX_INTERVALS: usize = 100_000_000;
+/// Upper bound of `kick_rate`.
+pub const MAX_KICK_RATE: f64 = 1000.0;
+/// Upper bound of `samples`.
+pub const MAX_SAMPLES: usize = 10_000;
+/// Minutes in a year: the longest budget or checkpoint period accepted.
+pub const MINUTES_PER_YEAR: f64 = 525_600.0;
+/// An optimistic event rate (events per second) for [`MdSettings::check_budget`].
+pub const FAST_EVENTS_PER_SECOND: f64 = 1e8;

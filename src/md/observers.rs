@@ -47,6 +47,17 @@ impl StructureAccumulator {
         }
     }
 
+    /// Check an accumulator read from a file against the one `max_mode` gives (same shells and multiplicities,
+    /// finite sums).
+    pub fn check_restored(&self, max_mode: usize) -> bool {
+        let fresh = StructureAccumulator::new(max_mode);
+        self.max_mode == fresh.max_mode
+            && self.shells == fresh.shells
+            && self.multiplicity == fresh.multiplicity
+            && self.sums.len() == fresh.sums.len()
+            && self.sums.iter().flatten().all(|v| v.is_finite())
+    }
+
     /// Number of configurations sampled.
     pub fn samples(&self) -> u64 {
         self.samples

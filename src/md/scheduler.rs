@@ -129,7 +129,8 @@ impl EventQueue {
             return false;
         }
         for (slot, &(_, disk)) in self.heap.iter().enumerate() {
-            if self.position[disk as usize] as usize != slot {
+            if disk as usize >= self.position.len() || self.position[disk as usize] as usize != slot
+            {
                 return false;
             }
             if slot > 0 && less(self.heap[slot], self.heap[(slot - 1) / ARITY]) {
@@ -375,6 +376,30 @@ impl CalendarQueue {
         }
     }
 
+    /// Check a queue read from a file: sizes, every link a node of the queue, a power-of-two ring, finite
+    /// widths, then [`CalendarQueue::is_consistent`].
+    pub fn check_restored(&self) -> bool {
+        let buckets = self.mask.checked_add(1);
+        let Some(buckets) = buckets.filter(|b| b.is_power_of_two() && *b <= 1 << 40) else {
+            return false;
+        };
+        let disks = self.times.len();
+        let nodes = disks + 1 + buckets as usize + 1;
+        self.width.is_finite()
+            && self.width > 0.0
+            && self.inverse_width.is_finite()
+            && self.inverse_width > 0.0
+            && self.next.len() == nodes
+            && self.previous.len() == disks + 1
+            && self
+                .next
+                .iter()
+                .chain(&self.previous)
+                .all(|&v| (v as usize) < nodes)
+            && self.previous[..disks].iter().all(|&v| v as usize != disks)
+            && self.is_consistent()
+    }
+
     /// Check the lists (used by `validate_state`): every disk reachable exactly once from a bucket sentinel,
     /// with consistent back links.
     pub fn is_consistent(&self) -> bool {
@@ -521,6 +546,25 @@ impl Scheduler {
             .map(|d| self.time_of(d))
             .fold(f64::MAX, f64::min)
     }
+    /// Check a queue read from a file against the event time of every disk (`times`): consistent, one entry
+    /// per disk, every link in range, each disk's stored time its event's.
+    ///
+    /// # Errors
+    /// A message saying what is wrong.
+    pub fn check_restored(&self, times: &[f64]) -> std::result::Result<(), String> {
+        let ok = match self {
+            Scheduler::Heap(q) => q.len() == times.len() && q.is_consistent(),
+            Scheduler::Calendar(q) => q.len() == times.len() && q.check_restored(),
+        };
+        if !ok {
+            return Err("the event queue is inconsistent".into());
+        }
+        if (0..times.len()).any(|d| self.time_of(d).to_bits() != times[d].to_bits()) {
+            return Err("the event queue disagrees with the disks' events".into());
+        }
+        Ok(())
+    }
+
     /// Internal consistency.
     pub fn is_consistent(&self) -> bool {
         match self {

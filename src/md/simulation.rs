@@ -232,6 +232,8 @@ pub struct Simulation {
     warmup_collisions_per_disk: Option<f64>,
     records: Vec<IntervalRecord>,
     structure: StructureAccumulator,
+    /// [`Simulation::settings_digest_of`] of what the run was set up with.
+    settings_digest: u64,
 }
 
 impl Simulation {
@@ -264,7 +266,40 @@ impl Simulation {
             warmup_collisions_per_disk: None,
             records: Vec::new(),
             structure: StructureAccumulator::new(settings.max_mode),
+            settings_digest: Self::settings_digest_of(point, configuration, settings, seed),
         })
+    }
+
+    /// A digest of everything that defines a run's trajectory and labels: the state point, the box and
+    /// intruders, the settings (without `intervals` and `checkpoint_minutes`, which a resume may change) and the
+    /// seed. A checkpoint carries it; a resume compares it with the digest of the run folder's settings.
+    pub fn settings_digest_of(
+        point: &StatePoint,
+        configuration: &Configuration,
+        settings: &MdSettings,
+        seed: u64,
+    ) -> u64 {
+        let mut settings = settings.clone();
+        settings.intervals = 0;
+        settings.checkpoint_minutes = 0.0;
+        let described = (
+            point.packing_fraction(),
+            point.restitution(),
+            point.disk_radius(),
+            point.driving(),
+            configuration.box_side(),
+            configuration.intruders(),
+            settings,
+            seed,
+        );
+        // Serialising plain numbers, strings and enums cannot fail; an empty text would still give a digest.
+        let text = serde_json::to_string(&described).unwrap_or_default();
+        crate::io::atomic::fnv1a64(text.as_bytes())
+    }
+
+    /// The digest of the settings this run was set up with ([`Simulation::settings_digest_of`]).
+    pub fn settings_digest(&self) -> u64 {
+        self.settings_digest
     }
 
     /// The engine (read-only).
@@ -492,25 +527,105 @@ impl Simulation {
         }
     }
 
-    /// Write the complete state as JSON (exact float round trip), atomically (temporary file, then rename).
+    /// Write the complete state as a verified checkpoint ([`crate::io::checkpoint::save_verified`]: a header
+    /// with the checksum of the state and the settings digest, exact float round trip), atomically.
     ///
     /// # Errors
     /// [`Error::Io`] if the file cannot be written.
     pub fn save_checkpoint(&self, path: &std::path::Path) -> Result<()> {
-        crate::io::checkpoint::save_json(path, self)
+        crate::io::checkpoint::save_verified(path, self, self.settings_digest)
     }
 
-    /// Read a checkpoint written by [`Simulation::save_checkpoint`] and check it.
+    /// Read a checkpoint written by [`Simulation::save_checkpoint`] and check it: header, length and checksum,
+    /// the settings digest of the header against the state's, every number and index of the state in range
+    /// ([`Engine::check_restored`]), then [`Engine::validate_state`].
     ///
     /// # Errors
-    /// [`Error::Checkpoint`] if the file is missing, unreadable, not a checkpoint, or fails `validate_state`.
+    /// [`Error::Checkpoint`] naming the file and what failed; never a panic.
     pub fn load_checkpoint(path: &std::path::Path) -> Result<Self> {
-        let sim: Simulation = crate::io::checkpoint::load_json(path)?;
-        sim.engine.validate_state().map_err(|e| Error::Checkpoint {
+        let (sim, digest): (Simulation, u64) = crate::io::checkpoint::load_verified(path)?;
+        let refuse = |message: String| Error::Checkpoint {
             path: path.to_path_buf(),
-            message: format!("state in the checkpoint is invalid: {e}"),
-        })?;
+            message,
+        };
+        if digest != sim.settings_digest {
+            return Err(refuse(format!(
+                "settings digest {digest:016x} of the header differs from the state's {:016x}",
+                sim.settings_digest
+            )));
+        }
+        sim.check_restored()
+            .map_err(|m| refuse(format!("state in the checkpoint is invalid: {m}")))?;
+        sim.engine
+            .validate_state()
+            .map_err(|e| refuse(format!("state in the checkpoint is invalid: {e}")))?;
         Ok(sim)
+    }
+
+    /// [`Simulation::load_checkpoint`], and the checkpoint must belong to a run with settings digest `expected`
+    /// (the run folder's settings, [`Simulation::settings_digest_of`]).
+    ///
+    /// # Errors
+    /// As [`Simulation::load_checkpoint`]; [`Error::Checkpoint`] if the digests differ (settings edited after
+    /// the run started, or a checkpoint of another run).
+    pub fn load_checkpoint_expecting(path: &std::path::Path, expected: u64) -> Result<Self> {
+        let sim = Self::load_checkpoint(path)?;
+        if sim.settings_digest != expected {
+            return Err(Error::Checkpoint {
+                path: path.to_path_buf(),
+                message: format!(
+                    "written for other settings than the run folder holds now (settings digest {:016x}, the \
+                     folder's {expected:016x}): the settings were edited after the run started; restore them or \
+                     start a new run",
+                    sim.settings_digest
+                ),
+            });
+        }
+        Ok(sim)
+    }
+
+    fn check_restored(&self) -> std::result::Result<(), String> {
+        self.settings.validate().map_err(|e| e.to_string())?;
+        self.engine.check_restored(self.settings.cell_width)?;
+        let intruders = self.engine.intruder_impulses().len();
+        if self.intruder_names.len() != intruders {
+            return Err(format!(
+                "{} intruder names for {intruders} intruders",
+                self.intruder_names.len()
+            ));
+        }
+        for (name, v) in [
+            ("packing_fraction", self.packing_fraction),
+            ("restitution", self.restitution),
+            ("mean_field_temperature", self.mean_field_temperature),
+            (
+                "enskog_collision_frequency",
+                self.enskog_collision_frequency,
+            ),
+            ("free_area", self.free_area),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v} is not a positive number"));
+            }
+        }
+        if let Some(w) = self.warmup_collisions_per_disk {
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(format!("warmup_collisions_per_disk = {w}"));
+            }
+        }
+        for (k, r) in self.records.iter().enumerate() {
+            if r.index != k || r.force.len() != intruders {
+                return Err(format!(
+                    "interval record {k} is numbered {} or has {} forces",
+                    r.index,
+                    r.force.len()
+                ));
+            }
+        }
+        if !self.structure.check_restored(self.settings.max_mode) {
+            return Err("the structure-factor sums do not match max_mode".into());
+        }
+        Ok(())
     }
 }
 

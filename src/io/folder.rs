@@ -1,0 +1,408 @@
+//! Run folders of the project's own: a marker file that says grancasimir wrote the folder (so `--force` never
+//! replaces anything else), a lock file held while a process writes into it, and replacement by a sibling
+//! folder renamed over the old one when the new run is complete (a failed run leaves the old results intact).
+//!
+//! * `DIR/.grancasimir-run`: JSON [`Marker`]: the command that wrote the folder, the digest of its settings,
+//!   and, for a folder that is to replace another, the name of the folder it replaces.
+//! * `DIR/.lock`: `PID START` of the process writing into the folder (`START` the process start time from
+//!   `/proc`, so that a reused PID is not taken for the writer); a lock whose process is gone is stale and taken
+//!   over.
+
+use crate::error::{Error, Result};
+use crate::io::atomic::{parent_of, sync_dir, write_atomic};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Name of the marker file.
+pub const MARKER: &str = ".grancasimir-run";
+/// Name of the lock file.
+pub const LOCK: &str = ".lock";
+
+/// What the marker file holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Marker {
+    /// The command that made the folder (`md`, `validate`).
+    pub command: String,
+    /// Version of the program.
+    pub version: String,
+    /// Digest of the run's settings (hex), compared on resume.
+    #[serde(default)]
+    pub settings_digest: Option<String>,
+    /// The sibling folder (its name) this one replaces when the run completes.
+    #[serde(default)]
+    pub replaces: Option<String>,
+}
+
+/// The marker of `dir`, `None` if it has none.
+///
+/// # Errors
+/// [`Error::Checkpoint`] for a marker that cannot be read or parsed.
+pub fn read_marker(dir: &Path) -> Result<Option<Marker>> {
+    let path = dir.join(MARKER);
+    if !path.exists() {
+        return Ok(None);
+    }
+    crate::io::checkpoint::load_json(&path).map(Some)
+}
+
+fn write_marker(dir: &Path, marker: &Marker) -> Result<()> {
+    crate::io::checkpoint::save_json(&dir.join(MARKER), marker)
+}
+
+/// The start time of process `pid` (field 22 of `/proc/PID/stat`), `None` without procfs or such a process.
+fn process_start(pid: u32) -> Option<String> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count fields after the last ')'.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    rest.split_whitespace().nth(19).map(str::to_string)
+}
+
+/// Whether the process that wrote lock text `text` still runs.
+fn lock_holder_alive(text: &str) -> Option<u32> {
+    let mut parts = text.split_whitespace();
+    let pid: u32 = parts.next()?.parse().ok()?;
+    let start = parts.next().unwrap_or("-");
+    if Path::new("/proc/self/stat").exists() {
+        match process_start(pid) {
+            Some(s) if start == "-" || s == start => Some(pid),
+            _ => None,
+        }
+    } else {
+        // No procfs: a lock is taken for live (the message says how to remove a stale one).
+        Some(pid)
+    }
+}
+
+/// An exclusive claim on a run folder, released (the lock file removed) when dropped.
+#[derive(Debug)]
+pub struct RunLock {
+    path: PathBuf,
+}
+
+impl RunLock {
+    /// Take the lock of `dir`.
+    ///
+    /// # Errors
+    /// [`Error::Locked`] naming the process if another live process holds it; [`Error::Io`] if the lock file
+    /// cannot be written.
+    pub fn acquire(dir: &Path) -> Result<RunLock> {
+        let path = dir.join(LOCK);
+        let me = std::process::id();
+        let text = format!("{me} {}\n", process_start(me).unwrap_or_else(|| "-".into()));
+        for _ in 0..3 {
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&path)
+            {
+                Ok(mut f) => {
+                    use std::io::Write;
+                    f.write_all(text.as_bytes())
+                        .and_then(|()| f.sync_all())
+                        .map_err(|e| Error::io(&path, e))?;
+                    return Ok(RunLock { path });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let held = std::fs::read_to_string(&path).unwrap_or_default();
+                    if let Some(pid) = lock_holder_alive(&held) {
+                        return Err(Error::Locked {
+                            path: dir.to_path_buf(),
+                            pid,
+                        });
+                    }
+                    // Stale (its process is gone, or a half-written lock): take it over.
+                    let _ = std::fs::remove_file(&path);
+                }
+                Err(e) => return Err(Error::io(&path, e)),
+            }
+        }
+        Err(Error::io(
+            &path,
+            std::io::Error::other("the lock file keeps reappearing"),
+        ))
+    }
+
+    /// Check that no other live process holds the lock of `dir` (without taking it).
+    ///
+    /// # Errors
+    /// [`Error::Locked`] naming the process.
+    pub fn check_free(dir: &Path) -> Result<()> {
+        let held = std::fs::read_to_string(dir.join(LOCK)).unwrap_or_default();
+        match lock_holder_alive(&held) {
+            Some(pid) if pid != std::process::id() => Err(Error::Locked {
+                path: dir.to_path_buf(),
+                pid,
+            }),
+            _ => Ok(()),
+        }
+    }
+}
+
+impl Drop for RunLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// A run folder being written by this process: where to write, and the lock.
+#[derive(Debug)]
+pub struct RunFolderGuard {
+    dir: PathBuf,
+    lock: Option<RunLock>,
+}
+
+fn sibling(target: &Path, tag: &str) -> Result<PathBuf> {
+    let name = target
+        .file_name()
+        .ok_or_else(|| Error::invalid("out", format!("{} names no folder", target.display())))?;
+    Ok(parent_of(target).join(format!(
+        ".{}.{tag}-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    )))
+}
+
+/// Refuse to replace `target` unless it is a folder of the project's own, not in use.
+fn check_replaceable(target: &Path) -> Result<()> {
+    if !target.is_dir() {
+        return Err(Error::ForeignFolder {
+            path: target.to_path_buf(),
+            reason: "it is not a folder".into(),
+        });
+    }
+    if read_marker(target)?.is_none() {
+        return Err(Error::ForeignFolder {
+            path: target.to_path_buf(),
+            reason: format!("it has no {MARKER} marker, so grancasimir did not write it"),
+        });
+    }
+    RunLock::check_free(target)
+}
+
+impl RunFolderGuard {
+    /// Set up the output folder of a new run of `command` at `target`, after every check on the run's inputs
+    /// has passed. A missing `target` is created (atomically: of two runs, one wins, the other is refused). An
+    /// existing one is refused without `force`; with it, it must be a folder of the project's own (marker) not
+    /// in use (lock), and the run writes into a sibling `.NAME.replacing-PID` that [`RunFolderGuard::finish`]
+    /// renames over it.
+    ///
+    /// # Errors
+    /// [`Error::OutputExists`], [`Error::ForeignFolder`], [`Error::Locked`] or [`Error::Io`].
+    pub fn create(target: &Path, force: bool, command: &str, digest: Option<u64>) -> Result<Self> {
+        let mut marker = Marker {
+            command: command.into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            settings_digest: digest.map(|d| format!("{d:016x}")),
+            replaces: None,
+        };
+        let exists = std::fs::symlink_metadata(target).is_ok();
+        let dir = if exists {
+            if !force {
+                return Err(Error::OutputExists {
+                    path: target.to_path_buf(),
+                });
+            }
+            check_replaceable(target)?;
+            marker.replaces = target.file_name().map(|n| n.to_string_lossy().into_owned());
+            sibling(target, "replacing")?
+        } else {
+            target.to_path_buf()
+        };
+        let parent = parent_of(&dir);
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        match std::fs::create_dir(&dir) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && !exists => {
+                return Err(Error::OutputExists {
+                    path: target.to_path_buf(),
+                })
+            }
+            Err(e) => return Err(Error::io(&dir, e)),
+        }
+        let lock = RunLock::acquire(&dir)?;
+        write_marker(&dir, &marker)?;
+        if exists {
+            eprintln!(
+                "writing into {}; it replaces {} when the run completes",
+                dir.display(),
+                target.display()
+            );
+        }
+        Ok(RunFolderGuard {
+            dir,
+            lock: Some(lock),
+        })
+    }
+
+    /// Open the existing run folder `dir` of `command` to continue it: lock it and check its settings digest
+    /// against `digest` (of the settings it holds now). A folder without a marker (an older version's) is
+    /// accepted and given one.
+    ///
+    /// # Errors
+    /// [`Error::Locked`]; [`Error::Checkpoint`] if the marker is of another command or its digest differs (the
+    /// settings were edited after the run started).
+    pub fn resume(dir: &Path, command: &str, digest: u64, settings_file: &Path) -> Result<Self> {
+        let lock = RunLock::acquire(dir)?;
+        let hex = format!("{digest:016x}");
+        match read_marker(dir)? {
+            Some(m) => {
+                if m.command != command {
+                    return Err(Error::Checkpoint {
+                        path: dir.join(MARKER),
+                        message: format!("a folder of `{}`, not of `{command}`", m.command),
+                    });
+                }
+                if let Some(d) = &m.settings_digest {
+                    if *d != hex {
+                        return Err(Error::Checkpoint {
+                            path: settings_file.to_path_buf(),
+                            message: format!(
+                                "edited after the run started (settings digest {hex}, the run was started with \
+                                 {d}): a resume takes its settings from the folder, unchanged; restore the file or \
+                                 start a new run"
+                            ),
+                        });
+                    }
+                }
+            }
+            None => write_marker(
+                dir,
+                &Marker {
+                    command: command.into(),
+                    version: env!("CARGO_PKG_VERSION").into(),
+                    settings_digest: Some(hex),
+                    replaces: None,
+                },
+            )?,
+        }
+        Ok(RunFolderGuard {
+            dir: dir.to_path_buf(),
+            lock: Some(lock),
+        })
+    }
+
+    /// Where the run writes.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The run is complete: if this folder replaces another, rename it over that one (the old folder is moved
+    /// aside, the new one renamed into place, the old one removed). Returns the final location.
+    ///
+    /// # Errors
+    /// [`Error::Io`], or the checks of [`RunFolderGuard::create`] on the folder to replace.
+    pub fn finish(mut self) -> Result<PathBuf> {
+        let Some(mut marker) = read_marker(&self.dir)? else {
+            return Ok(self.dir.clone());
+        };
+        let Some(name) = marker.replaces.take() else {
+            return Ok(self.dir.clone());
+        };
+        let target = parent_of(&self.dir).join(&name);
+        let old = if std::fs::symlink_metadata(&target).is_ok() {
+            check_replaceable(&target)?;
+            let old = sibling(&target, "old")?;
+            std::fs::rename(&target, &old).map_err(|e| Error::io(&target, e))?;
+            Some(old)
+        } else {
+            None
+        };
+        std::fs::rename(&self.dir, &target).map_err(|e| Error::io(&target, e))?;
+        sync_dir(parent_of(&target))?;
+        // The lock file moved with the folder.
+        self.lock = Some(RunLock {
+            path: target.join(LOCK),
+        });
+        self.dir = target.clone();
+        write_marker(&target, &marker)?;
+        if let Some(old) = old {
+            std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
+        }
+        Ok(target)
+    }
+}
+
+/// Write `text` to `path` atomically (a result file: CSV, JSON, Markdown).
+///
+/// # Errors
+/// [`Error::Io`] naming the file.
+pub fn write_result(path: &Path, text: &str) -> Result<()> {
+    write_atomic(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("gc-folder-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn force_never_replaces_a_foreign_folder() {
+        let base = scratch("foreign");
+        let target = base.join("thesis");
+        std::fs::create_dir_all(&target).unwrap();
+        std::fs::write(target.join("thesis.tex"), "chapter 1").unwrap();
+        let e = RunFolderGuard::create(&target, true, "md", None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("not written by grancasimir") && e.contains("thesis"),
+            "{e}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(target.join("thesis.tex")).unwrap(),
+            "chapter 1"
+        );
+        let _ = std::fs::remove_dir_all(&base);
+    }
+
+    #[test]
+    fn replacement_happens_only_when_the_new_run_completes() {
+        let base = scratch("replace");
+        let target = base.join("run");
+        let first = RunFolderGuard::create(&target, false, "md", Some(1)).unwrap();
+        std::fs::write(first.dir().join("summary.json"), "old").unwrap();
+        assert_eq!(first.finish().unwrap(), target);
+        assert!(!target.join(LOCK).exists());
+        let second = RunFolderGuard::create(&target, true, "md", Some(2)).unwrap();
+        assert_ne!(second.dir(), target);
+        std::fs::write(second.dir().join("summary.json"), "new").unwrap();
+        // Until it finishes (or if it fails and is dropped), the old results stay.
+        assert_eq!(
+            std::fs::read_to_string(target.join("summary.json")).unwrap(),
+            "old"
+        );
+        assert_eq!(second.finish().unwrap(), target);
+        assert_eq!(
+            std::fs::read_to_string(target.join("summary.json")).unwrap(),
+            "new"
+        );
+        let names: Vec<_> = std::fs::read_dir(&base)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+        assert_eq!(read_marker(&target).unwrap().unwrap().replaces, None);
+        let _ = std::fs::remove_dir_all(&base);
+    }
+
+    #[test]
+    fn a_second_writer_is_refused_and_a_stale_lock_taken_over() {
+        let base = scratch("lock");
+        let held = RunLock::acquire(&base).unwrap();
+        // The same process counts as live: a second claim is refused and names the process.
+        let e = RunLock::acquire(&base).unwrap_err().to_string();
+        assert!(e.contains(&std::process::id().to_string()), "{e}");
+        drop(held);
+        std::fs::write(base.join(LOCK), "4294967 12345\n").unwrap();
+        let taken = RunLock::acquire(&base).unwrap();
+        drop(taken);
+        assert!(!base.join(LOCK).exists());
+        let _ = std::fs::remove_dir_all(&base);
+    }
+}
