@@ -157,7 +157,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if !args.reference_only {
         let sizes: Vec<usize> = match &args.sizes {
-            Some(s) => s.clone(),
+            Some(s) => {
+                // Two disks at least; the memory a size needs is checked when its engine is set up.
+                if let Some(&n) = s.iter().find(|&&n| !(100..=100_000_000).contains(&n)) {
+                    return Err(crate::Error::out_of_range(
+                        "--sizes",
+                        n as f64,
+                        "100 <= size <= 1e8 disks",
+                    )
+                    .into());
+                }
+                s.clone()
+            }
             None if args.quick => vec![1000, 10000, 30000],
             None => vec![1000, 3000, 10000, 30000, 100000],
         };

@@ -290,6 +290,14 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     if args.trajectories == TrajectoryStarts::Ring {
         let half = 0.5 * (window[1] - window[0]).min(window[3] - window[2]);
         let radius = args.ring_radius.unwrap_or(0.9 * half);
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(crate::Error::out_of_range(
+                "--ring-radius",
+                radius,
+                "ring-radius > 0 (finite, r)",
+            )
+            .into());
+        }
         starts.extend(ring_starts(centre, radius, args.ring_count));
     }
     starts.extend(args.start.iter().flatten().copied());

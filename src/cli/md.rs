@@ -16,6 +16,7 @@
 use crate::cli::print_warnings;
 use crate::geometry::Configuration;
 use crate::io::config::{ConfigFile, StateOverrides};
+use crate::io::folder::RunFolderGuard;
 use crate::md::statistics::SeriesStatistics;
 use crate::md::{IntervalRecord, KickSchedule, MdSettings, Results, Simulation};
 use crate::state_point::{Driving, StatePoint};
@@ -64,11 +65,17 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "md-output")]
     pub out: PathBuf,
-    /// Overwrite an existing output folder.
+    /// Replace an existing output folder, if it is a grancasimir run folder not in use (never anything else); the
+    /// old results stay until the new run completes.
     #[arg(long)]
     pub force: bool,
-    /// Continue the run in this folder from its checkpoints.
-    #[arg(long, conflicts_with_all = ["config", "phi", "alpha", "tau", "seed", "kick_rate", "schedule", "replicas", "warmup", "samples"])]
+    /// Minutes between checkpoints (default: the configuration's `checkpoint_minutes`, 5); the first is written
+    /// right after the warm-up.
+    #[arg(long)]
+    pub checkpoint_minutes: Option<f64>,
+    /// Continue the run in this folder from its checkpoints, with the settings it holds (only --intervals and
+    /// --checkpoint-minutes may be given with it).
+    #[arg(long, conflicts_with_all = ["config", "phi", "alpha", "tau", "seed", "kick_rate", "schedule", "replicas", "warmup", "samples", "out", "force"])]
     pub resume: Option<PathBuf>,
     /// Independent replicas (seeds seed, seed+1, ...) run in parallel and combined.
     #[arg(long)]
@@ -111,65 +118,130 @@ fn replica_dir(out: &Path, replicas: usize, k: usize) -> PathBuf {
     }
 }
 
+/// The digest of a run's settings as `run.json` gives them (without `intervals`, `checkpoint_minutes` and the
+/// labels `version` and `command`), kept in the folder's marker and compared on resume.
+fn description_digest(d: &RunDescription) -> u64 {
+    let mut settings = d.settings.clone();
+    settings.intervals = 0;
+    settings.checkpoint_minutes = 0.0;
+    let described = (
+        d.phi,
+        d.alpha,
+        d.radius,
+        d.driving,
+        d.box_side,
+        &d.intruders,
+        settings,
+        d.replicas,
+    );
+    // Plain numbers, strings and enums always serialise.
+    let text = serde_json::to_string(&described).unwrap_or_default();
+    crate::io::atomic::fnv1a64(text.as_bytes())
+}
+
 /// Run `grancasimir md`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let started = Instant::now();
-    let (description, out, fresh) = match &args.resume {
+    let (description, fresh, run_file) = match &args.resume {
         Some(dir) => {
             let path = dir.join("run.json");
-            let mut d: RunDescription = crate::io::checkpoint::load_json(&path)
-                .with_context(|| format!("cannot resume from {}", dir.display()))?;
-            if let Some(n) = args.intervals {
-                d.settings.intervals = n;
+            let d: RunDescription = crate::io::checkpoint::load_json(&path).with_context(|| {
+                format!(
+                    "cannot resume from {}: is it an `md` run folder?",
+                    dir.display()
+                )
+            })?;
+            d.settings
+                .validate()
+                .map_err(|e| crate::io::config::in_file(e, &path))?;
+            if d.replicas == 0 {
+                return Err(crate::io::config::in_file(
+                    crate::Error::out_of_range("replicas", 0.0, "replicas >= 1"),
+                    &path,
+                )
+                .into());
             }
-            (d, dir.clone(), false)
+            (d, false, Some(path))
         }
-        None => (describe(&args)?, args.out.clone(), true),
+        None => (describe(&args)?, true, None),
     };
-    let point = StatePoint::new(description.phi, description.alpha)?
-        .with_disk_radius(description.radius)?;
-    let point = match description.driving {
-        Driving::Strength(xi) => point.with_driving_strength(xi)?,
-        Driving::Temperature(t) => point.with_temperature(t)?,
+    let in_run_file = |e: crate::Error| match &run_file {
+        Some(p) => crate::io::config::in_file(e, p),
+        None => e,
     };
+    let point = StatePoint::new(description.phi, description.alpha)
+        .and_then(|p| p.with_disk_radius(description.radius))
+        .and_then(|p| match description.driving {
+            Driving::Strength(xi) => p.with_driving_strength(xi),
+            Driving::Temperature(t) => p.with_temperature(t),
+        })
+        .map_err(in_run_file)?;
     let geometry = Configuration::new(
         description.box_side,
         description.intruders.clone(),
         description.radius,
-    )?;
+    )
+    .map_err(in_run_file)?;
+    let mut description = description;
+    if let Some(n) = args.intervals.filter(|_| !fresh) {
+        description.settings.intervals = n;
+    }
+    if let Some(m) = args.checkpoint_minutes {
+        description.settings.checkpoint_minutes = m;
+    }
+    description.settings.validate().map_err(flag_error)?;
+    let replicas = description.replicas;
+    let digest = description_digest(&description);
+    // Every check (ranges, geometry, placement, budget) before the folder is made or replaced.
+    let (guard, sims) = match &args.resume {
+        None => {
+            let sims: Vec<Simulation> = (0..replicas)
+                .into_par_iter()
+                .map(|k| {
+                    Simulation::new(
+                        &point,
+                        &geometry,
+                        &description.settings,
+                        description.settings.seed + k as u64,
+                    )
+                })
+                .collect::<crate::Result<_>>()?;
+            if let Some(s) = sims.first() {
+                description
+                    .settings
+                    .check_budget(s.engine().disk_count())
+                    .map_err(flag_error)?;
+            }
+            let guard = RunFolderGuard::create(&args.out, args.force, "md", Some(digest))?;
+            crate::io::checkpoint::save_json(&guard.dir().join("run.json"), &description)?;
+            (guard, sims.into_iter().map(Some).collect::<Vec<_>>())
+        }
+        Some(dir) => {
+            let guard = RunFolderGuard::resume(dir, "md", digest, &dir.join("run.json"))?;
+            (guard, vec![None; replicas])
+        }
+    };
     print_warnings(&point.warnings());
     print_warnings(geometry.warnings());
-    let replicas = description.replicas;
-    if fresh {
-        if out.exists() {
-            if !args.force {
-                return Err(crate::Error::OutputExists { path: out.clone() }.into());
-            }
-            std::fs::remove_dir_all(&out)
-                .with_context(|| format!("cannot remove {}", out.display()))?;
-        }
-        std::fs::create_dir_all(&out)
-            .with_context(|| format!("cannot create {}", out.display()))?;
-        crate::io::checkpoint::save_json(&out.join("run.json"), &description)?;
-    }
+    let out = guard.dir().to_path_buf();
     let total = (description.settings.intervals * replicas) as u64;
     let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} intervals, {elapsed} elapsed, ETA {eta}",
-        )
-        .expect("valid template"),
-    );
-    let outcomes: Vec<anyhow::Result<ReplicaOutcome>> = (0..replicas)
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} intervals, {elapsed} elapsed, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    let outcomes: Vec<anyhow::Result<ReplicaOutcome>> = sims
         .into_par_iter()
-        .map(|k| {
+        .enumerate()
+        .map(|(k, sim)| {
             run_replica(
                 &point,
                 &geometry,
                 &description,
                 &replica_dir(&out, replicas, k),
                 k,
-                fresh,
+                sim,
                 &bar,
             )
         })
@@ -212,8 +284,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         wall_seconds: wall,
     };
     let text = serde_json::to_string_pretty(&summary)?;
-    std::fs::write(out.join("summary.json"), text)
-        .with_context(|| format!("cannot write {}", out.join("summary.json").display()))?;
+    crate::io::folder::write_result(&out.join("summary.json"), &text)?;
     write_structure(&out.join("structure.csv"), &results)?;
     let figure = out.join("force-distribution.png");
     if !names.is_empty() && results.intervals >= 2 {
@@ -228,8 +299,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             eprintln!("warning: {} not drawn: {e}", figure.display());
         }
     }
+    let out = guard.finish()?;
     print_summary(&results, &summary, &out);
     Ok(())
+}
+
+/// A range error of a merged setting, named as the flag (`tau` -> `--tau`): the configuration file's own values
+/// were checked before the flags were applied.
+fn flag_error(e: crate::Error) -> crate::Error {
+    match e {
+        crate::Error::OutOfRange { name, value, range } => crate::Error::OutOfRange {
+            name: format!("--{}", name.replace('_', "-")),
+            value,
+            range,
+        },
+        crate::Error::InvalidParameter { name, reason } => crate::Error::InvalidParameter {
+            name: format!("--{}", name.replace('_', "-")),
+            reason,
+        },
+        other => other,
+    }
 }
 
 fn describe(args: &Args) -> anyhow::Result<RunDescription> {
@@ -246,6 +335,11 @@ fn describe(args: &Args) -> anyhow::Result<RunDescription> {
         Some(g) => g,
         None => Configuration::reference_pair(200.0, 10.0, 30.0)?,
     };
+    if let Some(path) = &args.config {
+        file.md
+            .validate()
+            .map_err(|e| crate::io::config::in_file(e, path))?;
+    }
     let mut settings = file.md.clone();
     if let Some(v) = args.intervals {
         settings.intervals = v;
@@ -268,10 +362,18 @@ fn describe(args: &Args) -> anyhow::Result<RunDescription> {
     if let Some(v) = args.samples {
         settings.samples = v;
     }
-    settings.validate()?;
+    if let Some(v) = args.checkpoint_minutes {
+        settings.checkpoint_minutes = v;
+    }
+    settings.validate().map_err(flag_error)?;
     let replicas = args.replicas.unwrap_or(1);
-    if replicas == 0 {
-        return Err(crate::Error::out_of_range("replicas", 0.0, "replicas >= 1").into());
+    if !(1..=4096).contains(&replicas) {
+        return Err(crate::Error::out_of_range(
+            "--replicas",
+            replicas as f64,
+            "1 <= replicas <= 4096",
+        )
+        .into());
     }
     Ok(RunDescription {
         version: env!("CARGO_PKG_VERSION").to_string(),
@@ -293,59 +395,75 @@ fn run_replica(
     description: &RunDescription,
     dir: &Path,
     k: usize,
-    fresh: bool,
+    sim: Option<Simulation>,
     bar: &ProgressBar,
 ) -> anyhow::Result<ReplicaOutcome> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
     let checkpoint = dir.join("checkpoint.json");
     let seed = description.settings.seed + k as u64;
-    let mut sim = if fresh {
-        Simulation::new(point, geometry, &description.settings, seed)?
-    } else {
-        Simulation::load_checkpoint(&checkpoint)?
+    let mut sim = match sim {
+        Some(s) => s,
+        None if checkpoint.exists() => Simulation::load_checkpoint_expecting(
+            &checkpoint,
+            Simulation::settings_digest_of(point, geometry, &description.settings, seed),
+        )?,
+        None => {
+            // Killed before its first checkpoint (during the warm-up): nothing was measured; the replica starts
+            // again from its seed, which gives the same trajectory.
+            eprintln!(
+                "{}: no checkpoint yet (the run was stopped during its warm-up); starting the replica again",
+                checkpoint.display()
+            );
+            Simulation::new(point, geometry, &description.settings, seed)?
+        }
     };
     let csv_path = dir.join("intervals.csv");
+    let csv_error = |e: std::io::Error| crate::Error::io(&csv_path, e);
     // Rewrite the CSV from the records in the state (rows written after the last checkpoint are re-run).
-    let mut csv = std::io::BufWriter::new(
-        std::fs::File::create(&csv_path)
-            .with_context(|| format!("cannot write {}", csv_path.display()))?,
-    );
-    writeln!(
-        csv,
-        "# grancasimir {} md, seed {seed}",
-        env!("CARGO_PKG_VERSION")
-    )?;
-    writeln!(
-        csv,
-        "# phi = {} (free area), alpha = {}, L = {}, N = {}, tau = {} collisions per disk; forces on the \
-         intruders in T_0/r, pressure in T_0/r^2, time in r sqrt(m/T_0)",
+    let mut head = format!(
+        "# grancasimir {} md, seed {seed}\n# phi = {} (free area), alpha = {}, L = {}, N = {}, tau = {} collisions \
+         per disk; forces on the intruders in T_0/r, pressure in T_0/r^2, time in r sqrt(m/T_0)\n{}\n",
+        env!("CARGO_PKG_VERSION"),
         description.phi,
         description.alpha,
         description.box_side,
         sim.engine().disk_count(),
-        description.settings.tau
-    )?;
-    writeln!(csv, "{}", IntervalRecord::csv_header(sim.intruder_names()))?;
+        description.settings.tau,
+        IntervalRecord::csv_header(sim.intruder_names())
+    );
     for r in sim.records() {
-        writeln!(csv, "{}", r.csv_row())?;
+        head.push_str(&r.csv_row());
+        head.push('\n');
     }
-    csv.flush()?;
+    crate::io::folder::write_result(&csv_path, &head)?;
+    let mut csv = std::io::BufWriter::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&csv_path)
+            .map_err(csv_error)?,
+    );
     bar.inc(sim.records().len() as u64);
     let cpu0 = crate::cli::bench::thread_cpu_seconds();
     let collisions0 = sim.engine().counters().disk_collisions;
+    // Validated: 0 < checkpoint_minutes <= a year.
     let period = std::time::Duration::from_secs_f64(description.settings.checkpoint_minutes * 60.0);
+    if !sim.is_warmed_up() {
+        sim.warm_up();
+        // The first checkpoint right after the warm-up: a run stopped at any time later resumes.
+        sim.save_checkpoint(&checkpoint)?;
+    }
     let mut last_checkpoint = Instant::now();
-    sim.warm_up();
     while sim.records().len() < description.settings.intervals {
         let record = sim.run_interval().clone();
-        writeln!(csv, "{}", record.csv_row())?;
-        csv.flush()?;
+        writeln!(csv, "{}", record.csv_row()).map_err(csv_error)?;
+        csv.flush().map_err(csv_error)?;
         bar.inc(1);
         if last_checkpoint.elapsed() >= period {
             sim.save_checkpoint(&checkpoint)?;
             last_checkpoint = Instant::now();
         }
     }
+    csv.get_ref().sync_all().map_err(csv_error)?;
     sim.save_checkpoint(&checkpoint)?;
     sim.engine().validate_state()?;
     let cpu = match (cpu0, crate::cli::bench::thread_cpu_seconds()) {

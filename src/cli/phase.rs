@@ -177,10 +177,10 @@ pub struct Args {
     #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub phi_range: Option<(f64, f64)>,
     /// Range of D_AB (r), a,b [default 25,100].
-    #[arg(long, value_parser = parse_range)]
+    #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub d_range: Option<(f64, f64)>,
     /// Range of alpha, a,b [default 0.55,0.98].
-    #[arg(long, value_parser = parse_range)]
+    #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub alpha_range: Option<(f64, f64)>,
     /// Extra grid rows (values of the y parameter) inserted exactly into the uniform grid, so that the interface is
     /// located at them [default: alpha = 0.6,0.7,0.8,0.9,0.95 for phi-alpha; d = 30,40,50,70,90 for phi-d (the
@@ -420,12 +420,30 @@ fn check_range(p: Parameter, range: (f64, f64), box_side: f64, radius: f64) -> a
 /// Symmetric-log scale of the figure: F_s (T_0/r).
 pub const SYMLOG_SCALE: f64 = 1e-3;
 
+/// The numeric flags that no later check names: finite values, a tolerance in (0, 1].
+fn check_flags(args: &Args) -> crate::Result<()> {
+    if !(args.tolerance.is_finite() && args.tolerance > 0.0 && args.tolerance <= 1.0) {
+        return Err(Error::out_of_range(
+            "--tolerance",
+            args.tolerance,
+            "0 < tolerance <= 1",
+        ));
+    }
+    for (flag, values) in [("--rows", &args.rows), ("--others", &args.others)] {
+        if let Some(v) = values.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(Error::out_of_range(flag, *v, "finite values"));
+        }
+    }
+    Ok(())
+}
+
 /// Compute the slice (and the other interfaces and the surface), write the CSVs and the figure if asked.
 ///
 /// # Errors
 /// Invalid arguments, a failed computation, an unwritable file.
 pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
     let plane = args.plane;
+    check_flags(args)?;
     let (px, py, pf) = plane.parameters();
     let fixed = args.fixed_value()?;
     let size = args.grid_size()?;
@@ -450,7 +468,8 @@ pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
     let others = args.others.clone().unwrap_or_else(|| default_others(plane));
     let mut other_interfaces = Vec::new();
     for &value in &others {
-        let points = interface_only(&model, plane, value, &xs, &ys, args.tolerance)?;
+        let points = interface_only(&model, plane, value, &xs, &ys, args.tolerance)
+            .map_err(|e| Error::invalid("--others", format!("value {value}: {e}")))?;
         other_interfaces.push((value, points));
     }
     let surface = if args.surface {

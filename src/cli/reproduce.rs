@@ -29,10 +29,13 @@ use std::time::Instant;
 #[derive(Debug, Clone, Default, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Output folder: figures in DIR/figures, CSV and summary.md in DIR/data [default: figures/ and
-    /// data/reproduce/ in the current folder].
-    #[arg(long)]
+    /// Output folder: figures in DIR/figures, CSV and summary.md in DIR/data [default:
+    /// target/grancasimir/reproduce; the committed figures/ and data/reproduce/ only with --in-repository].
+    #[arg(long, conflicts_with = "in_repository")]
     pub out: Option<PathBuf>,
+    /// Write into the repository's committed records: figures/ and data/reproduce/ of the current folder.
+    #[arg(long)]
+    pub in_repository: bool,
     /// Coarse sweeps and grids (a few seconds; for tests and a first look).
     #[arg(long)]
     pub quick: bool,
@@ -48,8 +51,23 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// The layout for `--out`.
+    /// The layout for `--out`; without it, target/grancasimir/reproduce (a folder of its own, not the
+    /// committed records).
     pub fn new(out: Option<&Path>) -> Self {
+        Self::new_default(out.or(Some(Path::new("target/grancasimir/reproduce"))))
+    }
+
+    /// The layout for the arguments: `--out DIR`, `--in-repository` (the committed figures/ and
+    /// data/reproduce/), or the default of [`Layout::new`].
+    pub fn of(args: &Args) -> Self {
+        if args.in_repository {
+            Self::new_default(None)
+        } else {
+            Self::new(args.out.as_deref())
+        }
+    }
+
+    fn new_default(out: Option<&Path>) -> Self {
         match out {
             Some(dir) => Layout {
                 figures: dir.join("figures"),
@@ -180,9 +198,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let output = execute(&args)?;
     let elapsed = started.elapsed().as_secs_f64();
     let text = summary_markdown(&output, elapsed, args.quick);
-    let layout = Layout::new(args.out.as_deref());
+    let layout = Layout::of(&args);
     let summary_path = layout.data.join("summary.md");
-    std::fs::write(&summary_path, &text).map_err(|e| crate::Error::io(&summary_path, e))?;
+    crate::io::folder::write_result(&summary_path, &text)?;
     print!("{text}");
     println!(
         "wrote {} files under {} and {} (and {})",
@@ -199,7 +217,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// # Errors
 /// A failed computation or an unwritable output folder.
 pub fn execute(args: &Args) -> anyhow::Result<ReproduceOutput> {
-    let layout = Layout::new(args.out.as_deref());
+    let layout = Layout::of(args);
     for dir in [&layout.figures, &layout.data] {
         std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
     }
@@ -963,7 +981,7 @@ fn square_config_path(layout: &Layout) -> anyhow::Result<PathBuf> {
         ));
     }
     let path = layout.data.join("square.toml");
-    std::fs::write(&path, text).map_err(|e| crate::Error::io(&path, e))?;
+    crate::io::folder::write_result(&path, &text)?;
     Ok(path)
 }
 

@@ -69,8 +69,8 @@ pub fn wavenumbers(args: &Args, config: &ConfigFile) -> crate::Result<Vec<f64>> 
         return Err(Error::invalid("k", "no wavenumbers given"));
     }
     for &k in &ks {
-        if !(k.is_finite() && k > 0.0) {
-            return Err(Error::out_of_range("k", k, "k > 0 (finite, in 1/r)"));
+        if !(k.is_finite() && k > 0.0 && k <= 1e6) {
+            return Err(Error::out_of_range("k", k, "0 < k <= 1e6 (in 1/r)"));
         }
     }
     Ok(ks)

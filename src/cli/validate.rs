@@ -34,10 +34,12 @@ pub struct Args {
     /// Base seed (overrides the plan).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Output folder (default data/validation/quick or data/validation/full).
+    /// Output folder (default: a fresh target/grancasimir/validate-MODE-DATE-TIME; the committed records in
+    /// data/validation are written only when named here).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Overwrite an existing output folder.
+    /// Replace an existing output folder, if it is a grancasimir run folder not in use (never anything else); the
+    /// old results stay until the new run completes.
     #[arg(long)]
     pub force: bool,
     /// Rebuild the report of an earlier (possibly interrupted) run from DIR/plan.toml and its saved points,
@@ -159,10 +161,22 @@ fn utc_now() -> String {
 /// what a rebuild or a resume needs (the plan and the mode).
 /// The plan, mode and folder of a new run, with the plan's reference pairs (loaded before the folder is made, so
 /// that a bad `pair_references` is refused before anything runs).
-fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf, Vec<ReferencePair>)> {
+fn new_run(
+    args: &Args,
+) -> anyhow::Result<(
+    ValidationPlan,
+    Mode,
+    crate::io::folder::RunFolderGuard,
+    Vec<ReferencePair>,
+)> {
     let mode = if args.full { Mode::Full } else { Mode::Quick };
     let mut plan = match &args.plan {
-        Some(p) => ValidationPlan::load(p)?,
+        Some(p) => {
+            let plan = ValidationPlan::load(p)?;
+            plan.validate()
+                .map_err(|e| crate::io::config::in_file(e, p))?;
+            plan
+        }
         None => ValidationPlan::default(),
     };
     if let Some(m) = args.minutes {
@@ -180,40 +194,73 @@ fn new_run(args: &Args) -> anyhow::Result<(ValidationPlan, Mode, PathBuf, Vec<Re
     if let Some(s) = args.seed {
         plan.seed = s;
     }
-    plan.validate()?;
+    plan.validate().map_err(|e| match e {
+        Error::OutOfRange { name, value, range } => Error::OutOfRange {
+            name: flag_of(&name),
+            value,
+            range,
+        },
+        other => other,
+    })?;
     let references = plan.reference_pairs()?;
+    // Every point's state and placement checked before the folder is made or replaced.
+    crate::validation::run::preflight(&plan)?;
     let dir = args.out.clone().unwrap_or_else(|| {
-        PathBuf::from(match mode {
-            Mode::Quick => "data/validation/quick",
-            Mode::Full => "data/validation/full",
-        })
+        let stamp: String = utc_now()
+            .chars()
+            .filter_map(|c| match c {
+                '0'..='9' => Some(c),
+                ' ' => Some('-'),
+                _ => None,
+            })
+            .collect();
+        PathBuf::from("target").join("grancasimir").join(format!(
+            "validate-{}-{}",
+            if mode == Mode::Full { "full" } else { "quick" },
+            stamp.trim_end_matches("-")
+        ))
     });
-    if dir.exists() && !args.force {
-        return Err(Error::OutputExists { path: dir }.into());
-    }
-    if dir.exists() {
-        // --force: an old run's points must not be taken for this run's.
-        let points = dir.join("points");
-        if points.exists() {
-            std::fs::remove_dir_all(&points).map_err(|e| Error::io(&points, e))?;
-        }
-    }
+    let guard = crate::io::folder::RunFolderGuard::create(
+        &dir,
+        args.force,
+        "validate",
+        Some(plan_digest(&plan)),
+    )?;
+    let dir = guard.dir().to_path_buf();
     std::fs::create_dir_all(dir.join("points")).map_err(|e| Error::io(&dir, e))?;
     let saved = [
-        (
-            "plan.toml",
-            toml::to_string_pretty(&plan).unwrap_or_default(),
-        ),
+        ("plan.toml", plan_text(&plan)),
         (
             "mode",
             format!("{}\n", if mode == Mode::Full { "full" } else { "quick" }),
         ),
     ];
     for (name, text) in saved {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+        crate::io::folder::write_result(&dir.join(name), &text)?;
     }
-    Ok((plan, mode, dir, references))
+    Ok((plan, mode, guard, references))
+}
+
+/// The flag that sets plan key `key` (`quick_minutes` -> `--minutes`), or the key itself.
+fn flag_of(key: &str) -> String {
+    match key {
+        "quick_minutes" => "--minutes (plan key quick_minutes)".into(),
+        "target_error" => "--target-error".into(),
+        "replicas" => "--replicas".into(),
+        other => other.into(),
+    }
+}
+
+/// The plan as saved in a run folder.
+fn plan_text(plan: &ValidationPlan) -> String {
+    // Serialising plain numbers, strings and lists cannot fail.
+    toml::to_string_pretty(plan).unwrap_or_default()
+}
+
+/// The digest of a plan (of its saved text, so that an edited `plan.toml` is told from the one the run began
+/// with).
+fn plan_digest(plan: &ValidationPlan) -> u64 {
+    crate::io::atomic::fnv1a64(plan_text(plan).as_bytes())
 }
 
 /// Run `grancasimir validate`.
@@ -221,23 +268,31 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = &args.rebuild {
         return rebuild(dir);
     }
-    let (plan, mode, dir, references, command) = match &args.resume {
+    let (plan, mode, guard, references, command) = match &args.resume {
         Some(dir) => {
             let (plan, mode) = saved_plan(dir)?;
-            plan.validate()?;
+            let plan_path = dir.join("plan.toml");
+            plan.validate()
+                .map_err(|e| crate::io::config::in_file(e, &plan_path))?;
+            let guard = crate::io::folder::RunFolderGuard::resume(
+                dir,
+                "validate",
+                plan_digest(&plan),
+                &plan_path,
+            )?;
             let references = plan.reference_pairs()?;
             eprintln!("validate: continuing the run in {}", dir.display());
             let before = std::fs::read_to_string(dir.join("command")).unwrap_or_default();
             let command = format!("{} (continued with: {})", before.trim(), this_command());
-            (plan, mode, dir.clone(), references, command)
+            (plan, mode, guard, references, command)
         }
         None => {
-            let (plan, mode, dir, references) = new_run(&args)?;
-            (plan, mode, dir, references, this_command())
+            let (plan, mode, guard, references) = new_run(&args)?;
+            (plan, mode, guard, references, this_command())
         }
     };
-    let path = dir.join("command");
-    std::fs::write(&path, format!("{command}\n")).map_err(|e| Error::io(&path, e))?;
+    let dir = guard.dir().to_path_buf();
+    crate::io::folder::write_result(&dir.join("command"), &format!("{command}\n"))?;
     let points = plan.points()?;
     match mode {
         Mode::Quick => eprintln!(
@@ -289,6 +344,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         date: utc_now(),
     };
     let files = write_report(&dir, &plan, &outcome, &report, &provenance)?;
+    let final_dir = guard.finish()?;
+    let files: Vec<PathBuf> = files
+        .iter()
+        .map(|f| final_dir.join(f.strip_prefix(&dir).unwrap_or(f)))
+        .collect();
     let md = crate::validation::report::markdown(&plan, &outcome, &report, &provenance);
     println!("{md}");
     eprintln!(

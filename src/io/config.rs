@@ -153,6 +153,20 @@ fn shipped_config(path: &Path) -> Option<&'static str> {
         .map(|(_, text)| *text)
 }
 
+/// A range or geometry error of a value read from the file `path`, as an [`Error::Config`] naming the file
+/// (other errors unchanged).
+pub fn in_file(e: Error, path: &Path) -> Error {
+    match e {
+        Error::OutOfRange { .. } | Error::InvalidParameter { .. } | Error::Geometry(_) => {
+            Error::Config {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            }
+        }
+        other => other,
+    }
+}
+
 impl ConfigFile {
     /// Read and parse a TOML configuration file.
     ///
@@ -207,6 +221,44 @@ impl ConfigFile {
         flags: StateOverrides,
         defaults: (Option<f64>, Option<f64>),
     ) -> Result<StatePoint> {
+        let given_as_flag = |name: &str| match name {
+            "phi" => flags.phi.is_some(),
+            "alpha" => flags.alpha.is_some(),
+            "radius" => flags.radius.is_some(),
+            "xi" => flags.xi.is_some(),
+            "temperature" => flags.temperature.is_some(),
+            _ => false,
+        };
+        let in_file_key = |name: &str| {
+            !given_as_flag(name)
+                && match name {
+                    "phi" => self.phi.is_some(),
+                    "alpha" => self.alpha.is_some(),
+                    "radius" => self.radius.is_some(),
+                    "xi" => self.xi.is_some(),
+                    "temperature" => self.temperature.is_some(),
+                    _ => false,
+                }
+        };
+        self.state_point_inner(flags, defaults).map_err(|e| {
+            let name = match &e {
+                Error::OutOfRange { name, .. } | Error::InvalidParameter { name, .. } => {
+                    name.clone()
+                }
+                _ => return e,
+            };
+            match &self.source {
+                Some(path) if in_file_key(&name) => in_file(e, path),
+                _ => e,
+            }
+        })
+    }
+
+    fn state_point_inner(
+        &self,
+        flags: StateOverrides,
+        defaults: (Option<f64>, Option<f64>),
+    ) -> Result<StatePoint> {
         let phi = flags.phi.or(self.phi).or(defaults.0).ok_or_else(|| {
             Error::invalid(
                 "phi",
@@ -254,6 +306,14 @@ impl ConfigFile {
     /// # Errors
     /// Intruders without `box_side`, or an invalid configuration (see [`Configuration::new`]).
     pub fn configuration(&self, small_disk_radius: f64) -> Result<Option<Configuration>> {
+        self.configuration_inner(small_disk_radius)
+            .map_err(|e| match &self.source {
+                Some(path) => in_file(e, path),
+                None => e,
+            })
+    }
+
+    fn configuration_inner(&self, small_disk_radius: f64) -> Result<Option<Configuration>> {
         if self.intruders.is_empty() && self.box_side.is_none() {
             return Ok(None);
         }

@@ -58,7 +58,7 @@ pub fn write_text_table(
                     std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
                 }
             }
-            std::fs::write(path, text).map_err(|e| Error::io(path, e))
+            crate::io::atomic::write_atomic(path, text.as_bytes())
         }
         None => std::io::stdout()
             .write_all(text.as_bytes())

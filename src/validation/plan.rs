@@ -166,18 +166,32 @@ impl ValidationPlan {
         if self.replicas == 0 {
             return Err(Error::out_of_range("replicas", 0.0, "replicas >= 1"));
         }
-        if self.quick_minutes.is_nan() || self.quick_minutes <= 0.0 {
+        let year = crate::md::MINUTES_PER_YEAR;
+        if !(self.quick_minutes.is_finite()
+            && self.quick_minutes > 0.0
+            && self.quick_minutes <= year)
+        {
             return Err(Error::out_of_range(
                 "quick_minutes",
                 self.quick_minutes,
-                "quick_minutes > 0",
+                "0 < quick_minutes <= 525600 (a year)",
             ));
         }
-        if !(self.checkpoint_minutes.is_finite() && self.checkpoint_minutes >= 0.0) {
+        if !(self.checkpoint_minutes.is_finite()
+            && self.checkpoint_minutes >= 0.0
+            && self.checkpoint_minutes <= year)
+        {
             return Err(Error::out_of_range(
                 "checkpoint_minutes",
                 self.checkpoint_minutes,
-                "checkpoint_minutes >= 0 (0: after every chunk of intervals)",
+                "0 <= checkpoint_minutes <= 525600 (0: after every chunk of intervals)",
+            ));
+        }
+        if self.replicas > 4096 {
+            return Err(Error::out_of_range(
+                "replicas",
+                self.replicas as f64,
+                "1 <= replicas <= 4096",
             ));
         }
         // The MD settings of every point, checked once here (`tau`, `max_mode`, `kick_rate`; errors name the key).

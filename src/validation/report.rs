@@ -1155,11 +1155,10 @@ pub fn write_report(
         "outcome": outcome,
         "report": report,
     });
-    std::fs::write(
+    crate::io::folder::write_result(
         &json,
-        serde_json::to_string_pretty(&body).unwrap_or_default(),
-    )
-    .map_err(|e| Error::io(&json, e))?;
+        &serde_json::to_string_pretty(&body).unwrap_or_default(),
+    )?;
     files.push(json);
     let md = dir.join("report.md");
     let mut text = markdown(plan, outcome, report, provenance);
@@ -1176,7 +1175,7 @@ pub fn write_report(
             };
         }
     }
-    std::fs::write(&md, text).map_err(|e| Error::io(&md, e))?;
+    crate::io::folder::write_result(&md, &text)?;
     files.push(md);
     Ok(files)
 }

@@ -157,7 +157,9 @@ impl RunFolder {
     pub fn new(dir: impl Into<PathBuf>, checkpoint_minutes: f64) -> Self {
         RunFolder {
             dir: dir.into(),
-            period: Duration::from_secs_f64(checkpoint_minutes.max(0.0) * 60.0),
+            // Any number: NaN and negative mean "every chunk", beyond `Duration` "never".
+            period: Duration::try_from_secs_f64(checkpoint_minutes.max(0.0) * 60.0)
+                .unwrap_or(Duration::MAX),
         }
     }
 
@@ -239,7 +241,12 @@ impl RunFolder {
     /// # Errors
     /// [`Error::Checkpoint`] for an unreadable or invalid checkpoint, a checkpoint of another seed, or some
     /// replicas checkpointed and others not.
-    fn load_progress(&self, label: &str, seeds: &[u64]) -> Result<Option<(Vec<Simulation>, f64)>> {
+    fn load_progress(
+        &self,
+        label: &str,
+        seeds: &[u64],
+        digests: &[u64],
+    ) -> Result<Option<(Vec<Simulation>, f64)>> {
         let paths: Vec<PathBuf> = (0..seeds.len())
             .map(|k| self.replica_checkpoint(label, k))
             .collect();
@@ -257,8 +264,8 @@ impl RunFolder {
             });
         }
         let mut sims = Vec::with_capacity(paths.len());
-        for (path, &seed) in paths.iter().zip(seeds) {
-            let sim = Simulation::load_checkpoint(path)?;
+        for ((path, &seed), &digest) in paths.iter().zip(seeds).zip(digests) {
+            let sim = Simulation::load_checkpoint_expecting(path, digest)?;
             if sim.seed() != seed {
                 return Err(Error::Checkpoint {
                     path: path.clone(),
@@ -274,6 +281,12 @@ impl RunFolder {
             .load_partial(label)?
             .map(|p| p.wall_seconds)
             .unwrap_or(0.0);
+        if !(0.0..=crate::md::MINUTES_PER_YEAR * 60.0).contains(&seconds) {
+            return Err(Error::Checkpoint {
+                path: self.partial_path(label),
+                message: format!("wall_seconds = {seconds} is not between 0 and a year"),
+            });
+        }
         Ok(Some((sims, seconds)))
     }
 
@@ -432,8 +445,12 @@ pub fn run_point(
     let seeds: Vec<u64> = (0..plan.replicas as u64)
         .map(|i| plan.seed + 1000 * index as u64 + i)
         .collect();
+    let digests: Vec<u64> = seeds
+        .iter()
+        .map(|&s| Simulation::settings_digest_of(&state, &point.configuration, &settings, s))
+        .collect();
     let resumed = match folder {
-        Some(f) => f.load_progress(&point.label, &seeds)?,
+        Some(f) => f.load_progress(&point.label, &seeds, &digests)?,
         None => None,
     };
     let (mut sims, before) = match resumed {
@@ -558,6 +575,27 @@ fn outcome(
     })
 }
 
+/// Check every point of a plan before anything is written: its state point, and that its disks can be placed
+/// (one replica set up and dropped).
+///
+/// # Errors
+/// The first point that cannot run, named by its label.
+pub fn preflight(plan: &ValidationPlan) -> Result<()> {
+    plan.validate()?;
+    for p in plan.points()? {
+        let label = |e: Error| Error::invalid(format!("point {}", p.label), e.to_string());
+        let state = StatePoint::new(p.phi, plan.alpha).map_err(label)?;
+        Simulation::new(
+            &state,
+            &p.configuration,
+            &plan.md_settings(p.structure),
+            plan.seed,
+        )
+        .map_err(label)?;
+    }
+    Ok(())
+}
+
 /// Estimate the wall time of a full-mode plan from a short calibration run at each distinct packing fraction
 /// (20 collisions per disk): returns seconds.
 ///
@@ -603,7 +641,8 @@ pub fn run_plan(
     let started = Instant::now();
     let points = plan.points()?;
     let total_weight: f64 = points.iter().map(|p| p.weight).sum();
-    let total = Duration::from_secs_f64(plan.quick_minutes * 60.0);
+    // Validated: 0 < quick_minutes <= a year.
+    let total = Duration::try_from_secs_f64(plan.quick_minutes * 60.0).unwrap_or(Duration::MAX);
     let mut outcomes = Vec::new();
     let mut done_weight = 0.0;
     for (i, p) in points.iter().enumerate() {

@@ -5,5 +5,6 @@ mod forces;
 mod maps;
 mod md;
 mod reproduce;
+mod safety;
 mod theory;
 mod validate;
