@@ -70,7 +70,7 @@ pub fn wavenumbers(args: &Args, config: &ConfigFile) -> crate::Result<Vec<f64>> 
     }
     for &k in &ks {
         if !(k.is_finite() && k > 0.0 && k <= 1e6) {
-            return Err(Error::out_of_range("k", k, "0 < k <= 1e6 (in 1/r)"));
+            return Err(Error::out_of_range("k", k, "k > 0 and k <= 1e6 (in 1/r)"));
         }
     }
     Ok(ks)

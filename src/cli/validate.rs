@@ -183,8 +183,13 @@ fn new_run(
         plan.quick_minutes = m;
     }
     if let Some(e) = args.target_error {
-        if e.is_nan() || e < 0.0 {
-            return Err(Error::out_of_range("target-error", e, "target-error >= 0 (T_0/r)").into());
+        if !(e.is_finite() && e >= 0.0) {
+            return Err(Error::out_of_range(
+                "--target-error",
+                e,
+                "target-error >= 0 (finite, T_0/r)",
+            )
+            .into());
         }
         plan.target_error = e;
     }

@@ -320,7 +320,7 @@ fn negative_tau_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
-        stderr.contains("parameter `tau` = -5 is out of range"),
+        stderr.contains("parameter `--tau` = -5 is out of range"),
         "{stderr}"
     );
 }

@@ -390,8 +390,15 @@ fn numeric_flags(dir: &Path) -> Vec<(Vec<String>, &'static str)> {
         table.push((v(&["state", "--phi", "0.3"]), f));
     }
     table.push((v(&["structure", "--phi", "0.3"]), "--k"));
-    table.push((v(&["validate"]), "--minutes"));
-    table.push((v(&["validate"]), "--target-error"));
+    let plan = dir.join("plan.toml");
+    std::fs::write(
+        &plan,
+        "pair_phis = [0.24]\nquick_minutes = 0.02\ntau = 10.0\nmax_mode = 2\n",
+    )
+    .unwrap();
+    let p = plan.to_str().unwrap().to_string();
+    table.push((v(&["validate", "--plan", &p]), "--minutes"));
+    table.push((v(&["validate", "--plan", &p]), "--target-error"));
     table
 }
 
@@ -422,6 +429,7 @@ proptest! {
             let e = stderr(&o);
             let bare = flag.trim_start_matches("--").replace('-', "_");
             prop_assert!(e.contains(flag) || e.contains(&bare), "{a:?}: {e}");
+            prop_assert!(!e.contains("panicked"), "{a:?}: {e}");
         } else {
             prop_assert_eq!(o.status.code(), Some(0), "{:?}: {}", a, stderr(&o));
         }
