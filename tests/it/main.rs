@@ -7,5 +7,6 @@ mod geometry;
 mod maps;
 mod md;
 mod reproduce;
+mod safety;
 mod theory;
 mod validate;
