@@ -1,11 +1,11 @@
 //! Speed of the force computation (issue 3): tabulating p_f for one state point, and the forces on every
-//! intruder of a 10-intruder configuration from a built table.
+//! intruder of a 10-intruder configuration from a built table, under each geometry rule (docs/theory.md 6.5).
 //!
 //! Run: `cargo bench --bench forces -- --noplot`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use grancasimir::theory::casimir::PressureTable;
-use grancasimir::theory::{DrivenFluid, KDependence, ModelOptions};
+use grancasimir::theory::{DrivenFluid, GeometryRule, KDependence, ModelOptions};
 use grancasimir::{Configuration, Intruder, StatePoint};
 use std::hint::black_box;
 
@@ -54,9 +54,13 @@ fn bench(c: &mut Criterion) {
     let fluid = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
     let table = PressureTable::new(&fluid, 200.0).unwrap();
     let config = ten_intruders();
-    c.bench_function("forces on 10 intruders", |b| {
-        b.iter(|| table.forces(black_box(&config)).unwrap())
-    });
+    for rule in GeometryRule::ALL {
+        let table = table.clone().with_geometry(rule);
+        c.bench_function(
+            &format!("forces on 10 intruders ({} rule)", rule.name()),
+            |b| b.iter(|| table.forces(black_box(&config)).unwrap()),
+        );
+    }
     let fluid_400 = DrivenFluid::new(&point, &ModelOptions::default()).unwrap();
     let table_400 = PressureTable::new(&fluid_400, 400.0).unwrap();
     let row = grancasimir::theory::casimir::chain(10, 30.0, 10.0, 400.0, 1.0).unwrap();

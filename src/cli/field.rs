@@ -179,20 +179,17 @@ pub fn centroid_and_extent(configuration: &Configuration) -> ([f64; 2], f64) {
 }
 
 /// The default table points A-D around a configuration of centroid `c` and half-extent `s` (for the default
-/// square, `c = (100, 100)`, `s = 30`, these are A = (35, 75), B = (75, 165), C = (165, 125), D = (100, 100)):
-/// A = c + (-13s/6, -5s/6) left of the lower-left intruder, in its horizontal band; B = c + (-5s/6, 13s/6) above
-/// the upper-left intruder, in its vertical band; C = c + (13s/6, 5s/6) right of the upper-right intruder, in its
-/// horizontal band; D = c, the centre. SSW12 does not give its points. With the chord rule of docs/theory.md 6.5
-/// the force on the test intruder vanishes unless a fixed intruder shares a horizontal or vertical line with it,
-/// so A-C are placed in such bands (just outside the 3R exclusion) and D shows a force-free point.
+/// square, `c = (100, 100)`, `s = 30`, these are A = (42, 57), B = (92, 158), C = (161, 112), D = (103, 88)):
+/// `c + (s/30) (-58, -43)`, `(-8, 58)`, `(61, 12)`, `(3, -12)`. Generic positions, on no symmetry line of the
+/// square (so no component vanishes by symmetry), outside the 3R exclusion: A beyond the lower-left corner, B
+/// above the upper edge, C right of the right edge, D inside the square. SSW12 does not give its points. These are
+/// the points of our Table 1 and of the MD runs in data/validation/geometry-0.24.
 pub fn default_points(centre: [f64; 2], s: f64) -> Vec<[f64; 2]> {
-    let k = s / 6.0;
-    vec![
-        [centre[0] - 13.0 * k, centre[1] - 5.0 * k],
-        [centre[0] - 5.0 * k, centre[1] + 13.0 * k],
-        [centre[0] + 13.0 * k, centre[1] + 5.0 * k],
-        centre,
-    ]
+    let k = s / 30.0;
+    [(-58.0, -43.0), (-8.0, 58.0), (61.0, 12.0), (3.0, -12.0)]
+        .iter()
+        .map(|&(dx, dy)| [centre[0] + k * dx, centre[1] + k * dy])
+        .collect()
 }
 
 /// Name of the `i`-th table point: A, B, ..., Z, P27, ...
@@ -303,7 +300,9 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
         if !(1..=100).contains(&args.seeds) {
             return Err(Error::out_of_range("seeds", args.seeds as f64, "1..=100").into());
         }
-        starts.extend(grid_starts(window, args.seeds, |p| field.force(p).is_some()));
+        starts.extend(grid_starts(window, args.seeds, |p| {
+            field.force(p).is_some()
+        }));
     }
     if args.trajectories == TrajectoryStarts::Ring {
         let half = 0.5 * (window[1] - window[0]).min(window[3] - window[2]);

@@ -14,11 +14,12 @@ use crate::theory::casimir::{sign_change_packing_fraction, ChainPoint};
 use crate::theory::maps::curves::{
     chain_curve, figure_1b_curves, force_against_box_side, force_against_distance,
     force_against_temperature, linear_points, square_configuration, triple_comparison,
-    LabelledCurve, TestPointForce,
+    LabelledCurve,
 };
+use crate::theory::maps::curves::{paper_options, test_point_forces};
 use crate::theory::maps::models::ReferencePairModel;
 use crate::theory::maps::phase::{InterfacePoint, Parameter, Plane};
-use crate::theory::{KDependence, ModelOptions};
+use crate::theory::{GeometryRule, KDependence, ModelOptions};
 use crate::Configuration;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -246,7 +247,7 @@ pub fn execute(args: &Args) -> anyhow::Result<ReproduceOutput> {
 
 fn header(lines: &[&str]) -> Vec<String> {
     let mut h: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
-    h.push(format!("model: {}", ModelOptions::default().describe()));
+    h.push(format!("model: {}", paper_options().describe()));
     h.push("units: lengths in r, temperatures in T_0, forces in T_0/r; F_AB > 0 repulsion".into());
     h
 }
@@ -387,7 +388,7 @@ fn transitions(
                 |v| format!("{v:.4}"),
             )
     };
-    let full = ModelOptions::default();
+    let full = paper_options();
     let small_k = ModelOptions {
         k_dependence: KDependence::SmallK,
         ..full
@@ -423,7 +424,7 @@ fn transitions(
 // ------------------------------------------------------------------------------------------------- Fig. 2
 
 fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
-    let model = ReferencePairModel::reference(ModelOptions::default());
+    let model = ReferencePairModel::reference(paper_options());
     let (phi, alpha) = (0.24, 0.8);
     let distances = linear_points(25.0, 100.0, res.distances);
     let by_distance = force_against_distance(&model, phi, alpha, &distances)?;
@@ -578,7 +579,7 @@ fn figure_3(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         ac.push(70.0);
         ac.sort_by(f64::total_cmp);
     }
-    let t = triple_comparison(0.24, 0.8, &ModelOptions::default(), &ac)?;
+    let t = triple_comparison(0.24, 0.8, &paper_options(), &ac)?;
     let y = &t.triple_y;
     let x = &t.triple_x;
     let f_ab = x.pairs[0].force;
@@ -751,7 +752,7 @@ fn figure_3(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
 // ------------------------------------------------------------------------------------------------- Fig. 4e
 
 fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
-    let options = ModelOptions::default();
+    let options = paper_options();
     let mut panels = Vec::new();
     let mut rows = Vec::new();
     let mut note = String::new();
@@ -844,6 +845,10 @@ fn phase_args(
         others: Some(others),
         out: Some(layout.data.join(name)),
         plot: Some(layout.figures.join(format!("{name}.png"))),
+        model: phase::PhaseModelFlags {
+            geometry: Some(GeometryRule::Axis),
+            ..Default::default()
+        },
         ..Default::default()
     }
 }
@@ -989,68 +994,63 @@ fn square_config_path(layout: &Layout) -> anyhow::Result<PathBuf> {
 /// trajectory starts and the default points A-D of `field`).
 fn figure_5(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> anyhow::Result<()> {
     let config = square_config_path(layout)?;
-    let mut tables = Vec::new();
-    for phi in [0.24, 0.54] {
-        let name = format!("fig5-field-phi{phi}");
-        let mut args = field::Args {
-            config: config.clone(),
-            test_radius: TEST_RADIUS,
-            exclusion_factor: EXCLUSION_FACTOR,
-            grid: Some(phase::GridSize {
-                nx: res.field_grid,
-                ny: res.field_grid,
-            }),
-            out: Some(layout.data.join(&name)),
-            plot: Some(layout.figures.join(format!("{name}.png"))),
-            ..Default::default()
-        };
-        args.flags.phi = Some(phi);
-        if res.field_grid < 40 {
-            args.ring_count = 8;
-        }
-        let f = field::execute(&args)?;
-        out.files.extend(f.files.iter().cloned());
-        let count =
-            |kind: EquilibriumKind| f.map.equilibria.iter().filter(|e| e.kind == kind).count();
-        let magnitudes: Vec<f64> = f
-            .map
-            .forces
-            .iter()
-            .flatten()
-            .flatten()
-            .map(|v| v[0].hypot(v[1]))
-            .collect();
-        let largest = magnitudes.iter().copied().fold(0.0, f64::max);
-        out.summary.push(row(
-            &format!("Fig. 5 ({}): force field of the square at phi = {phi}", if phi < 0.3 { "left" } else { "right" }),
-            if phi < 0.3 {
-                "entirely repulsive; fewer equilibrium points"
-            } else {
-                "attractive subdomains around the fixed intruders; more equilibrium points"
-            },
-            format!(
-                "attractive fraction {:.3}, force-free fraction {:.3}; equilibria: {} stable, {} unstable, {} saddle, {} degenerate; max |F| = {:.2} [0.01 T_0/r]",
-                f.map.attractive_fraction,
-                f.map.force_free_fraction,
-                count(EquilibriumKind::Stable),
-                count(EquilibriumKind::Unstable),
-                count(EquilibriumKind::Saddle),
-                count(EquilibriumKind::Degenerate),
-                CENTI * largest
-            ),
-        ));
-        tables.push(
-            f.table
+    for rule in GeometryRule::ALL {
+        for phi in [0.24, 0.54] {
+            let name = format!("fig5-field-phi{phi}-{}", rule.name());
+            let mut args = field::Args {
+                config: config.clone(),
+                test_radius: TEST_RADIUS,
+                exclusion_factor: EXCLUSION_FACTOR,
+                grid: Some(phase::GridSize {
+                    nx: res.field_grid,
+                    ny: res.field_grid,
+                }),
+                out: Some(layout.data.join(&name)),
+                plot: Some(layout.figures.join(format!("{name}.png"))),
+                ..Default::default()
+            };
+            args.flags.phi = Some(phi);
+            args.flags.switches.geometry = Some(rule);
+            if res.field_grid < 40 {
+                args.seeds = 3;
+            }
+            let f = field::execute(&args)?;
+            out.files.extend(f.files.iter().cloned());
+            let count =
+                |kind: EquilibriumKind| f.map.equilibria.iter().filter(|e| e.kind == kind).count();
+            let largest = f
+                .map
+                .forces
                 .iter()
-                .map(|p| TestPointForce {
-                    label: p.name.clone(),
-                    position: [p.x, p.y],
-                    force: p.f_abs.is_finite().then_some([p.f_x, p.f_y]),
-                })
-                .collect::<Vec<_>>(),
-        );
+                .flatten()
+                .flatten()
+                .map(|v| v[0].hypot(v[1]))
+                .fold(0.0, f64::max);
+            out.summary.push(row(
+                &format!(
+                    "Fig. 5 ({}, {} rule): force field of the square at phi = {phi}",
+                    if phi < 0.3 { "left" } else { "right" },
+                    rule.name()
+                ),
+                if phi < 0.3 {
+                    "entirely repulsive; fewer equilibrium points"
+                } else {
+                    "attractive subdomains around the fixed intruders; more equilibrium points"
+                },
+                format!(
+                    "attractive fraction {:.3}, near-zero fraction {:.3} (|F| < 1e-3 median); equilibria: {} stable, {} unstable, {} saddle, {} degenerate; max |F| = {:.2} [0.01 T_0/r]",
+                    f.map.attractive_fraction,
+                    f.map.near_zero_fraction(),
+                    count(EquilibriumKind::Stable),
+                    count(EquilibriumKind::Unstable),
+                    count(EquilibriumKind::Saddle),
+                    count(EquilibriumKind::Degenerate),
+                    CENTI * largest
+                ),
+            ));
+        }
     }
-    write_table_1(layout, &tables[0], &tables[1], out)
+    write_table_1(layout, out)
 }
 
 // ------------------------------------------------------------------------------------------------- Table 1
@@ -1060,129 +1060,227 @@ pub const TEST_RADIUS: f64 = 10.0;
 /// Exclusion zone of Fig. 5 and Table 1: centre distance below `1.5 (R_fixed + R_test)` = 3R.
 pub const EXCLUSION_FACTOR: f64 = 1.5;
 
-/// Table 1 from the point forces at phi = 0.24 (`low`) and 0.54 (`high`): CSV beside SSW12's rows, and the
-/// summary rows.
-fn write_table_1(
-    layout: &Layout,
-    low: &[TestPointForce],
-    high: &[TestPointForce],
-    out: &mut ReproduceOutput,
-) -> anyhow::Result<()> {
-    let options = ModelOptions::default();
-    let paper: [(&str, [f64; 8]); 4] = [
-        (
-            "phi = 0.24, SSW12 sim",
-            [1.0, 2.2, 3.4, 3.7, 13.0, 92.0, 51.0, 44.0],
-        ),
-        (
-            "phi = 0.24, SSW12 theory",
-            [1.17, 2.52, 3.97, 4.32, 7.0, 90.0, 60.0, 45.0],
-        ),
-        (
-            "phi = 0.54, SSW12 sim",
-            [0.2, 0.2, 0.2, 0.0, 19.0, 88.0, -32.0, f64::NAN],
-        ),
-        (
-            "phi = 0.54, SSW12 theory",
-            [0.24, 0.26, 0.25, 0.02, 28.0, 90.0, -24.0, 225.0],
-        ),
-    ];
-    let ours_row = |forces: &[TestPointForce]| -> [f64; 8] {
-        let mut r = [f64::NAN; 8];
-        for (i, p) in forces.iter().enumerate().take(4) {
-            r[i] = CENTI * p.magnitude();
-            r[4 + i] = p.angle_degrees();
+/// Folder of the MD runs of the square with a test intruder at each Table 1 point (`square-A` ... `square-D`),
+/// read when present (never simulated here).
+pub const TABLE_1_MD: &str = "data/validation/geometry-0.24";
+
+/// One row of Table 1 (long format): `|F|` and `theta` of the force on the test intruder at one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1Row {
+    /// Packing fraction.
+    pub phi: f64,
+    /// `ssw12-sim`, `ssw12-theory`, a geometry rule's name, or `md`.
+    pub source: String,
+    /// Point label (A-D).
+    pub point: String,
+    /// Position of the point (r; NaN for SSW12's rows, whose points are not given).
+    pub position: [f64; 2],
+    /// `|F|` (0.01 T_0/r) and its standard error (NaN where there is none).
+    pub magnitude: (f64, f64),
+    /// `theta = atan2(F_y, F_x)` (degrees) and its standard error.
+    pub angle: (f64, f64),
+    /// MD intervals (0 for the theory).
+    pub intervals: usize,
+}
+
+/// SSW12's Table 1 (|F| in 0.01 T_0/r, theta in degrees, points A-D).
+const SSW12_TABLE_1: [(f64, &str, [f64; 4], [f64; 4]); 4] = [
+    (
+        0.24,
+        "ssw12-sim",
+        [1.0, 2.2, 3.4, 3.7],
+        [13.0, 92.0, 51.0, 44.0],
+    ),
+    (
+        0.24,
+        "ssw12-theory",
+        [1.17, 2.52, 3.97, 4.32],
+        [7.0, 90.0, 60.0, 45.0],
+    ),
+    (
+        0.54,
+        "ssw12-sim",
+        [0.2, 0.2, 0.2, 0.0],
+        [19.0, 88.0, -32.0, f64::NAN],
+    ),
+    (
+        0.54,
+        "ssw12-theory",
+        [0.24, 0.26, 0.25, 0.02],
+        [28.0, 90.0, -24.0, 225.0],
+    ),
+];
+
+/// Table 1: SSW12's rows, ours under every geometry rule at phi = 0.24 and 0.54 at the `field` default points,
+/// and the MD rows of [`TABLE_1_MD`] where those runs exist (the force on the test intruder `T`, theory at the
+/// run's `T_s` is not applied to the table: MD in T_0/r as measured).
+fn write_table_1(layout: &Layout, out: &mut ReproduceOutput) -> anyhow::Result<()> {
+    let square = square_configuration()?;
+    let (centre, s) = field::centroid_and_extent(&square);
+    let points: Vec<(String, [f64; 2])> = field::default_points(centre, s)
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| (field::point_name(i), p))
+        .collect();
+    let mut rows: Vec<Table1Row> = Vec::new();
+    for (phi, source, magnitude, angle) in SSW12_TABLE_1 {
+        for (k, (label, _)) in points.iter().enumerate() {
+            rows.push(Table1Row {
+                phi,
+                source: source.into(),
+                point: label.clone(),
+                position: [f64::NAN; 2],
+                magnitude: (magnitude[k], f64::NAN),
+                angle: (angle[k], f64::NAN),
+                intervals: 0,
+            });
         }
-        r
-    };
-    let ours = [
-        ("phi = 0.24, ours (theory)", ours_row(low)),
-        ("phi = 0.54, ours (theory)", ours_row(high)),
-    ];
-    let columns = [
-        "row", "f_a", "f_b", "f_c", "f_d", "theta_a", "theta_b", "theta_c", "theta_d",
-    ];
-    let fmt = |v: f64| {
-        if v.is_nan() {
-            "-".to_string()
-        } else {
-            format!("{v:.3}")
-        }
-    };
-    let mut rows = Vec::new();
-    for (name, values) in [paper[0], paper[1], ours[0], paper[2], paper[3], ours[1]] {
-        let mut r = vec![name.to_string()];
-        r.extend(values.iter().map(|&v| fmt(v)));
-        rows.push(r);
     }
-    let position_line = low
+    for phi in [0.24, 0.54] {
+        for rule in GeometryRule::ALL {
+            let options = ModelOptions {
+                geometry: rule,
+                ..ModelOptions::default()
+            };
+            let forces = test_point_forces(
+                &square,
+                phi,
+                0.8,
+                &options,
+                TEST_RADIUS,
+                EXCLUSION_FACTOR,
+                &points,
+            )?;
+            for f in forces {
+                rows.push(Table1Row {
+                    phi,
+                    source: rule.name().into(),
+                    point: f.label.clone(),
+                    position: f.position,
+                    magnitude: (CENTI * f.magnitude(), f64::NAN),
+                    angle: (f.angle_degrees(), f64::NAN),
+                    intervals: 0,
+                });
+            }
+        }
+    }
+    let mut missing = Vec::new();
+    for (label, position) in &points {
+        let dir = Path::new(TABLE_1_MD).join(format!("square-{label}"));
+        match crate::validation::geometry::md_folder_points(&dir) {
+            Ok(md) => {
+                let Some(t) = md.iter().find(|p| {
+                    let c = p.configuration.intruders()[p.index].center;
+                    (c[0] - position[0]).hypot(c[1] - position[1]) < 1e-9
+                }) else {
+                    missing.push(format!("{} (no intruder at the point)", dir.display()));
+                    continue;
+                };
+                let [fx, fy] = t.force;
+                let [ex, ey] = t.error;
+                let m = fx.hypot(fy);
+                // Linear error propagation of |F| and atan2(F_y, F_x).
+                let dm = ((fx * ex).powi(2) + (fy * ey).powi(2)).sqrt() / m;
+                let da = ((fy * ex).powi(2) + (fx * ey).powi(2)).sqrt() / (m * m);
+                rows.push(Table1Row {
+                    phi: t.phi,
+                    source: "md".into(),
+                    point: label.clone(),
+                    position: *position,
+                    magnitude: (CENTI * m, CENTI * dm),
+                    angle: (fy.atan2(fx).to_degrees(), da.to_degrees()),
+                    intervals: t.intervals,
+                });
+            }
+            Err(_) => missing.push(dir.display().to_string()),
+        }
+    }
+    let columns = [
+        "phi",
+        "source",
+        "point",
+        "x",
+        "y",
+        "f_abs",
+        "f_abs_error",
+        "theta_deg",
+        "theta_error_deg",
+        "intervals",
+    ];
+    let cells: Vec<Vec<String>> = rows
         .iter()
-        .map(|p| format!("{} = ({}, {})", p.label, p.position[0], p.position[1]))
+        .map(|r| {
+            vec![
+                r.phi.to_string(),
+                r.source.clone(),
+                r.point.clone(),
+                r.position[0].to_string(),
+                r.position[1].to_string(),
+                r.magnitude.0.to_string(),
+                r.magnitude.1.to_string(),
+                r.angle.0.to_string(),
+                r.angle.1.to_string(),
+                r.intervals.to_string(),
+            ]
+        })
+        .collect();
+    let position_line = points
+        .iter()
+        .map(|(l, p)| format!("{l} = ({}, {})", p[0], p[1]))
         .collect::<Vec<_>>()
         .join(", ");
     let h = header(&[
-        "SSW12 Table 1: |F| (units 0.01 T_0/r) and angle theta = atan2(F_y, F_x) (degrees) of the force on a test intruder",
+        "SSW12 Table 1: |F| (f_abs, units 0.01 T_0/r) and theta = atan2(F_y, F_x) (degrees) of the force on a test intruder; one row per state point, source and point",
         "square of four fixed intruders R = 10 at (70|130, 70|130), L = 200 (data/configs/square.toml); test intruder R = 10; excluded below 3R",
-        &format!("our points: {position_line}; SSW12 do not give their square or their points, so only the pattern compares"),
+        &format!("our points: {position_line} (generic positions); SSW12 do not give their square or their points (x, y NaN), so only the pattern compares"),
+        "sources: ssw12-sim, ssw12-theory (the paper), normal, frames, axis (our theory under each geometry rule, docs/theory.md 6.5, at T_0), md (our MD, data/validation/geometry-0.24/square-<point>, block standard errors, in T_0/r as measured at T_s)",
     ]);
     let csv = layout.data.join("table1.csv");
-    write_csv(&csv, &h, &columns, &rows)?;
+    write_csv(&csv, &h, &columns, &cells)?;
     out.files.push(csv);
-
-    let ratios: Vec<String> = low
-        .iter()
-        .zip(high)
-        .map(|(l, h)| {
-            if l.magnitude() == 0.0 {
-                format!("{} 0/0 (force-free point)", l.label)
-            } else {
-                format!("{} {:.3}", l.label, h.magnitude() / l.magnitude())
+    if !missing.is_empty() {
+        out.summary.push(row(
+            "Table 1 MD rows",
+            "simulation rows S",
+            format!("left out, no MD run: {}", missing.join(", ")),
+        ));
+    }
+    let format_rule = |phi: f64, source: &str| -> String {
+        rows.iter()
+            .filter(|r| r.phi == phi && r.source == source)
+            .map(|r| {
+                if r.magnitude.1.is_finite() {
+                    format!(
+                        "{} {:.2}+-{:.2} at {:.0}+-{:.0}",
+                        r.point, r.magnitude.0, r.magnitude.1, r.angle.0, r.angle.1
+                    )
+                } else {
+                    format!("{} {:.2} at {:.0}", r.point, r.magnitude.0, r.angle.0)
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    for phi in [0.24, 0.54] {
+        for source in ["normal", "frames", "axis", "md"] {
+            let text = format_rule(phi, source);
+            if text.is_empty() {
+                continue;
             }
-        })
-        .collect();
-    out.summary.push(row(
-        "Table 1: |F(0.54)| / |F(0.24)| at points A-D (`field` default points)",
-        "theory 0.21, 0.10, 0.063, 0.005 (A-D); ~0.05-0.2",
-        ratios.join(", "),
-    ));
-    let reference = ReferencePairModel::reference(options);
-    let f24 = force_against_distance(&reference, 0.24, 0.8, &[30.0])?[0].1;
-    let f54 = force_against_distance(&reference, 0.54, 0.8, &[30.0])?[0].1;
-    out.summary.push(row(
-        "Table 1 pattern for the reference pair: F(0.54) / F(0.24)",
-        "~0.05-0.2 (from the Table 1 theory rows)",
-        format!(
-            "{:.3} (F(0.24) = {f24:+.4}, F(0.54) = {f54:+.4})",
-            f54 / f24
-        ),
-    ));
-    out.summary.push(row(
-        "Table 1 theory rows (`field` default points, phi = 0.24 | 0.54)",
-        "|F| 1.17, 2.52, 3.97, 4.32 | 0.24, 0.26, 0.25, 0.02",
-        format!(
-            "|F| {} | {}; theta {} | {}",
-            ours[0].1[..4]
-                .iter()
-                .map(|v| format!("{v:.2}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            ours[1].1[..4]
-                .iter()
-                .map(|v| format!("{v:.2}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            ours[0].1[4..]
-                .iter()
-                .map(|v| format!("{v:.0}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            ours[1].1[4..]
-                .iter()
-                .map(|v| format!("{v:.0}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-        ),
-    ));
+            out.summary.push(row(
+                &format!("Table 1, phi = {phi}, {source} (|F| in 0.01 T_0/r at theta degrees)"),
+                &format_rule(
+                    phi,
+                    if source == "md" {
+                        "ssw12-sim"
+                    } else {
+                        "ssw12-theory"
+                    },
+                ),
+                text,
+            ));
+        }
+    }
     Ok(())
 }
 
@@ -1193,7 +1291,7 @@ pub fn summary_markdown(output: &ReproduceOutput, seconds: f64, quick: bool) -> 
     let mut text = String::from("# grancasimir reproduce: our theory beside SSW12\n\n");
     text.push_str(&format!(
         "Model: {}. Units: forces in T_0/r unless stated. Reference pair L = 200 r, R = 10 r, D_AB = 30 r, alpha = 0.8.{}\n\n",
-        ModelOptions::default().describe(),
+        paper_options().describe(),
         if quick { " QUICK RUN (coarse sweeps)." } else { "" }
     ));
     text.push_str("| statement | SSW12 | ours |\n|---|---|---|\n");
@@ -1209,11 +1307,11 @@ pub fn summary_markdown(output: &ReproduceOutput, seconds: f64, quick: bool) -> 
     text.push_str(
         "\nNotes:\n\
          * SSW12's numbers are simulation values unless marked theory; their Eq. (2) is said to overestimate |F|.\n\
-         * The several-intruder rule (docs/theory.md section 6.5) uses horizontal and vertical chords only, so an \
-         intruder acts on another only when their horizontal or vertical strips overlap. Hence the triple on the y \
-         axis is exactly the vector sum, and a test intruder outside the 3R zones feels a force along x or y or none \
-         (SSW12's Table 1 angles of 60 and 45 degrees cannot occur; the equilibria of Fig. 5 are lines of force-free or \
-         symmetric points, classified degenerate).\n\
+         * Figures 1-4 use SSW12's own chord construction, the `axis` geometry rule (docs/theory.md section 6.5); \
+         Fig. 1b adds the rotation-covariant rules `normal` (the toolkit's default) and `frames`, and Fig. 5 and \
+         Table 1 are drawn under every rule. Under `axis` an intruder acts on another only when their horizontal or \
+         vertical strips overlap (the triple on the y axis is then exactly the vector sum, and a test intruder feels \
+         a force along x or y or none); under `normal` and `frames` forces point in every direction.\n\
          * SSW12 give neither the square of Fig. 5 nor the points A-D of Table 1: ours are data/configs/square.toml \
          and the default points of `field`, so only the pattern of Table 1 compares.\n",
     );

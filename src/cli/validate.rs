@@ -169,7 +169,10 @@ fn compare_geometry(sources: &[PathBuf], out: Option<&std::path::Path>) -> anyho
             &["rule", "components", "chi2_physical", "amplitude", "amplitude_error", "chi2_fitted"],
             &fits,
         )?;
-        eprintln!("wrote geometry.md, geometry.csv, geometry-fits.csv in {}", dir.display());
+        eprintln!(
+            "wrote geometry.md, geometry.csv, geometry-fits.csv in {}",
+            dir.display()
+        );
     }
     Ok(())
 }

@@ -96,10 +96,7 @@ pub fn obstacles_within(configuration: &Configuration, index: usize, reach: f64)
                 if j == index && a == 0 && b == 0 {
                     continue;
                 }
-                let offset = [
-                    base[0] + a as f64 * box_side,
-                    base[1] + b as f64 * box_side,
-                ];
+                let offset = [base[0] + a as f64 * box_side, base[1] + b as f64 * box_side];
                 if offset[0].hypot(offset[1]) < limit {
                     obstacles.push(Obstacle {
                         offset,
@@ -133,11 +130,14 @@ mod tests {
 
     #[test]
     fn lone_intruder_sees_its_own_images_only() {
-        let c = Configuration::new(200.0, vec![Intruder::new("A", 30.0, 170.0, 10.0)], 1.0).unwrap();
+        let c =
+            Configuration::new(200.0, vec![Intruder::new("A", 30.0, 170.0, 10.0)], 1.0).unwrap();
         let o = obstacles_within(&c, 0, 200.0);
         // Images at (+-L, 0), (0, +-L) are 180 from the surface; the diagonal ones 263: four within reach.
         assert_eq!(o.len(), 4, "{o:?}");
-        assert!(o.iter().all(|o| (o.distance() - 200.0).abs() < LENGTH_TOLERANCE));
+        assert!(o
+            .iter()
+            .all(|o| (o.distance() - 200.0).abs() < LENGTH_TOLERANCE));
         let right = o.iter().find(|o| o.offset[0] > 0.0).unwrap();
         assert!((right.hit([1.0, 0.0]).unwrap() - 190.0).abs() < LENGTH_TOLERANCE);
         assert!(right.hit([0.0, 1.0]).is_none() && right.hit([-1.0, 0.0]).is_none());
@@ -156,7 +156,10 @@ mod tests {
         let p = [t * u[0] - 30.0, t * u[1]];
         assert!((p[0].hypot(p[1]) - 10.0).abs() < LENGTH_TOLERANCE);
         let [lo, hi] = o.crossing_angles(t).unwrap();
-        assert!((hi - angle).abs() < 1e-9 && (lo + angle).abs() < 1e-9, "{lo} {hi}");
+        assert!(
+            (hi - angle).abs() < 1e-9 && (lo + angle).abs() < 1e-9,
+            "{lo} {hi}"
+        );
         assert!(o.crossing_angles(19.0).is_none() && o.crossing_angles(29.0).is_none());
         assert!((o.half_angle() - (1.0f64 / 3.0).asin()).abs() < 1e-15);
     }
@@ -165,9 +168,14 @@ mod tests {
     fn pair_sees_the_partner_and_its_images_by_minimum_image() {
         let c = Configuration::reference_pair(200.0, 10.0, 30.0).unwrap();
         let o = obstacles_within(&c, 0, 200.0);
-        let partner: Vec<_> = o.iter().filter(|o| (o.distance() - 30.0).abs() < 1e-9).collect();
+        let partner: Vec<_> = o
+            .iter()
+            .filter(|o| (o.distance() - 30.0).abs() < 1e-9)
+            .collect();
         assert_eq!(partner.len(), 1);
-        assert!(o.iter().any(|o| (o.offset[0] + 170.0).abs() < 1e-9 && o.offset[1] == 0.0));
+        assert!(o
+            .iter()
+            .any(|o| (o.offset[0] + 170.0).abs() < 1e-9 && o.offset[1] == 0.0));
         assert!(obstacles_within(&c, 5, 200.0).is_empty());
     }
 }

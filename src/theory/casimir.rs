@@ -19,7 +19,7 @@
 //! # Example: the reference pair of SSW12
 //! ```
 //! use grancasimir::theory::casimir::{pair_force, PressureTable};
-//! use grancasimir::theory::{DrivenFluid, ModelOptions};
+//! use grancasimir::theory::{DrivenFluid, GeometryRule, ModelOptions};
 //! use grancasimir::{Configuration, Intruder, StatePoint};
 //!
 //! # fn main() -> grancasimir::Result<()> {
@@ -31,9 +31,12 @@
 //!     point.disk_radius(),
 //! )?;
 //! let table = PressureTable::new(&fluid, config.box_side())?; // p_f(D), once per state point and L
-//! let forces = table.forces(&config)?;
-//! assert!((forces[0].force[0] - 0.0385).abs() < 1e-4); // A is pulled towards B (+x) ...
-//! assert!((pair_force(&table, &config)? + 0.0385).abs() < 1e-4); // ... so F_AB < 0: attraction
+//! let forces = table.forces(&config)?; // the default geometry rule, `normal` (docs/theory.md section 6.5)
+//! assert!((forces[0].force[0] - 0.0168).abs() < 1e-4); // A is pulled towards B (+x) ...
+//! assert!((pair_force(&table, &config)? + 0.0168).abs() < 1e-4); // ... so F_AB < 0: attraction
+//! // SSW12's own chord construction (the `axis` rule) gives the paper's reference value:
+//! let axis = table.with_geometry(GeometryRule::Axis);
+//! assert!((pair_force(&axis, &config)? + 0.0385).abs() < 1e-4);
 //! # Ok(())
 //! # }
 //! ```

@@ -63,7 +63,11 @@ pub enum GeometryRule {
 
 impl GeometryRule {
     /// Every rule, default first.
-    pub const ALL: [GeometryRule; 3] = [GeometryRule::Normal, GeometryRule::Frames, GeometryRule::Axis];
+    pub const ALL: [GeometryRule; 3] = [
+        GeometryRule::Normal,
+        GeometryRule::Frames,
+        GeometryRule::Axis,
+    ];
 
     /// The name used in configuration files and on the command line.
     pub fn name(self) -> &'static str {

@@ -216,7 +216,11 @@ pub fn md_folder_points(dir: &Path) -> Result<Vec<ForcePoint>> {
             .take_while(|p| p.exists())
             .collect();
     }
-    let names: Vec<String> = configuration.intruders().iter().map(|i| i.name.clone()).collect();
+    let names: Vec<String> = configuration
+        .intruders()
+        .iter()
+        .map(|i| i.name.clone())
+        .collect();
     let mut columns: Vec<Vec<Vec<f64>>> = Vec::new();
     for log in &logs {
         columns.push(read_columns(log, &names)?);
@@ -336,7 +340,10 @@ mod tests {
     #[test]
     fn fitted_amplitude_is_weighted_least_squares() {
         // MD = 2 x theory exactly: A = 2, chi^2 fitted 0; at A = 1 chi^2 = sum (t/e)^2.
-        let points = [point([2.0, 0.0], [0.5, 1.0]), point([-4.0, 1.0], [1.0, 1.0])];
+        let points = [
+            point([2.0, 0.0], [0.5, 1.0]),
+            point([-4.0, 1.0], [1.0, 1.0]),
+        ];
         let theory = [[1.0, 0.0], [-2.0, 0.5]];
         let f = fit(GeometryRule::Normal, &points, &theory);
         assert_eq!(f.components, 4);
@@ -398,8 +405,19 @@ impl GeometryComparison {
     /// Column names of [`GeometryComparison::rows`].
     pub fn columns() -> Vec<String> {
         let mut c: Vec<String> = [
-            "source", "label", "intruder", "x", "y", "phi", "alpha", "t_s_over_t_0", "intervals", "f_x",
-            "f_x_error", "f_y", "f_y_error",
+            "source",
+            "label",
+            "intruder",
+            "x",
+            "y",
+            "phi",
+            "alpha",
+            "t_s_over_t_0",
+            "intervals",
+            "f_x",
+            "f_x_error",
+            "f_y",
+            "f_y_error",
         ]
         .iter()
         .map(|s| s.to_string())

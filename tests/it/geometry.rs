@@ -64,7 +64,11 @@ fn covariant_rules_match_the_independent_cross_check_values() {
 
 #[test]
 fn axis_rule_keeps_the_reference_value() {
-    let f = pair_force(&table(0.66, GeometryRule::Axis), &pair_at(30.0, 0.0, [100.0, 100.0])).unwrap();
+    let f = pair_force(
+        &table(0.66, GeometryRule::Axis),
+        &pair_at(30.0, 0.0, [100.0, 100.0]),
+    )
+    .unwrap();
     assert!((f / -0.0385 - 1.0).abs() < 1e-3, "{f}");
 }
 
@@ -77,7 +81,10 @@ fn lone_intruder_and_half_box_pair_feel_nothing_under_every_rule() {
         let f = t.forces(&lone).unwrap();
         assert!(f[0].magnitude() < ZERO_FORCE, "{rule:?}: {:?}", f[0]);
         let f = t.forces(&half).unwrap();
-        assert!(f[0].magnitude() < ZERO_FORCE && f[1].magnitude() < ZERO_FORCE, "{rule:?}: {f:?}");
+        assert!(
+            f[0].magnitude() < ZERO_FORCE && f[1].magnitude() < ZERO_FORCE,
+            "{rule:?}: {f:?}"
+        );
     }
 }
 
@@ -114,7 +121,11 @@ fn covariant_rules_do_not_depend_on_the_orientation_of_the_pair() {
             // A is the intruder at -e_theta: repulsion pushes it along -e_theta, i.e. at theta + 180 degrees.
             let expected = degrees - 180.0;
             let off = (f.angle_degrees() - expected + 540.0).rem_euclid(360.0) - 180.0;
-            assert!(off.abs() < ROTATION_DEGREES, "{rule:?} {degrees}: angle {}", f.angle_degrees());
+            assert!(
+                off.abs() < ROTATION_DEGREES,
+                "{rule:?} {degrees}: angle {}",
+                f.angle_degrees()
+            );
         }
     }
 }
@@ -134,7 +145,12 @@ fn axis_rule_leaves_a_diagonal_pair_without_force_and_the_covariant_rules_do_not
 fn translating_a_configuration_periodically_changes_nothing() {
     let square = |shift: [f64; 2]| {
         let at = |x: f64, y: f64, name: &str, radius: f64| {
-            Intruder::new(name, (x + shift[0]).rem_euclid(200.0), (y + shift[1]).rem_euclid(200.0), radius)
+            Intruder::new(
+                name,
+                (x + shift[0]).rem_euclid(200.0),
+                (y + shift[1]).rem_euclid(200.0),
+                radius,
+            )
         };
         Configuration::new(
             200.0,
@@ -216,7 +232,8 @@ fn covariant_rules_converge_when_every_node_count_doubles() {
         for (a, b) in coarse.iter().zip(&fine) {
             for axis in 0..2 {
                 assert!(
-                    (a.force[axis] - b.force[axis]).abs() < angular.max(10.0 * TABLE_TOLERANCE) * scale,
+                    (a.force[axis] - b.force[axis]).abs()
+                        < angular.max(10.0 * TABLE_TOLERANCE) * scale,
                     "{rule:?} {}: {:?} vs {:?}",
                     a.name,
                     a.force,

@@ -5,6 +5,7 @@ use crate::common::run_cli;
 use grancasimir::cli::{field, phase};
 use grancasimir::math::fixed_points::EquilibriumKind;
 use grancasimir::theory::maps::phase::Plane;
+use grancasimir::theory::GeometryRule;
 use std::path::PathBuf;
 
 /// The brief's tolerance on phi_c against docs/theory.md 7.5 (three-digit table values).
@@ -12,8 +13,17 @@ const PHI_C_TOLERANCE: f64 = 0.005;
 /// Brent tolerance used in the tests.
 const ROOT_TOLERANCE: f64 = 1e-6;
 
+/// The phase slices of docs/theory.md 7.5 were computed with SSW12's axis construction.
+fn axis() -> phase::PhaseModelFlags {
+    phase::PhaseModelFlags {
+        geometry: Some(GeometryRule::Axis),
+        ..Default::default()
+    }
+}
+
 fn small_phase(grid: (usize, usize)) -> phase::Args {
     phase::Args {
+        model: axis(),
         plane: Plane::PhiAlpha,
         grid: Some(phase::GridSize {
             nx: grid.0,
@@ -58,6 +68,7 @@ fn phase_phi_alpha_interface_matches_theory_7_5_at_the_default_rows() {
 #[test]
 fn phase_phi_d_interface_matches_theory_7_5_versus_distance() {
     let args = phase::Args {
+        model: axis(),
         plane: Plane::PhiD,
         grid: Some(phase::GridSize { nx: 12, ny: 4 }),
         others: Some(Vec::new()),
@@ -106,6 +117,8 @@ fn phase_cli_writes_grid_interface_surface_and_figure() {
     let plot = dir.join("p.png");
     let output = run_cli(&[
         "phase",
+        "--geometry",
+        "axis",
         "--plane",
         "phi-alpha",
         "--fixed",
@@ -160,6 +173,8 @@ struct FieldSummary {
     attraction_reach: f64,
     outline_segments: usize,
     table: Vec<(String, f64, f64)>,
+    near_zero: f64,
+    angles: [usize; 12],
 }
 
 fn square_field(phi: f64) -> FieldSummary {
@@ -181,6 +196,8 @@ fn square_field(phi: f64) -> FieldSummary {
         transversally_stable: 0,
         attraction_reach: 0.0,
         outline_segments: map.attractive_outline.len(),
+        near_zero: map.near_zero_fraction(),
+        angles: map.angle_histogram(),
         table: out
             .table
             .iter()
@@ -221,56 +238,54 @@ fn square_field(phi: f64) -> FieldSummary {
     summary
 }
 
-/// Relative tolerance on pinned forces (regression of the model, not a physical accuracy).
-const FORCE_PIN: f64 = 1e-3;
-
 #[test]
 fn square_field_at_phi_024_is_repulsive_everywhere() {
     let s = square_field(0.24);
-    println!("{s:?}");
     // Default square: L = 200, four R = 10 intruders at (70|130, 70|130), test intruder R = 10, 100 x 100 grid on
     // [30, 170]^2, exclusion within 3R = 30 of each centre.
     assert_eq!((s.nodes, s.excluded), (10_000, 5_640));
     assert_eq!(s.attracted, 0, "entirely repulsive at phi = 0.24");
     assert_eq!(s.outline_segments, 0);
-    // Chord rule: outside the horizontal/vertical bands of the fixed intruders the force vanishes identically.
-    assert_eq!(s.force_free, 1_912);
-    // The only zeros are the symmetry segments x = 100 and y = 100 inside the bands (one Newton point per grid
-    // row), degenerate (one zero eigenvalue) and stable across the segment.
-    assert_eq!((s.equilibria, s.degenerate), (72, 72));
-    assert_eq!(s.transversally_stable, 72);
-    let (a, b, c, d) = (&s.table[0], &s.table[1], &s.table[2], &s.table[3]);
-    assert!((a.1 / 0.00918 - 1.0).abs() < FORCE_PIN * 10.0, "{a:?}");
-    assert!((a.2.abs() - 180.0).abs() < 1e-6 && (b.2 - 90.0).abs() < 1e-6 && c.2.abs() < 1e-6);
-    assert!(
-        (a.1 - b.1).abs() < 1e-12 && (a.1 - c.1).abs() < 1e-12,
-        "square symmetry"
-    );
-    assert_eq!(d.1, 0.0, "the centre is force-free");
+    // The default (normal) rule is rotation covariant: force-free only at isolated points, never on areas, and
+    // forces in every direction (the axis rule left 44 % of the nodes exactly force-free, all along x or y).
+    assert_eq!(s.force_free, 0);
+    assert!(s.near_zero < 0.01, "{}", s.near_zero);
+    assert!(s.angles.iter().all(|&n| n > 100), "{:?}", s.angles);
+    assert_eq!(s.degenerate, 0, "no lines of equilibria");
+    // The square's symmetry: the four bins around each diagonal hold the same counts.
+    assert_eq!(s.angles[1], s.angles[4]);
+    let (a, b, c) = (&s.table[0], &s.table[1], &s.table[2]);
+    // Generic points: no component vanishes, and the directions are not multiples of 90 degrees.
+    for p in [a, b, c] {
+        assert!(p.1 > 1e-3, "{p:?}");
+        assert!((p.2 / 90.0 - (p.2 / 90.0).round()).abs() > 0.02, "{p:?}");
+    }
 }
 
 #[test]
 fn square_field_at_phi_054_has_attractive_subdomains() {
     let s = square_field(0.54);
-    println!("{s:?}");
     assert_eq!(s.excluded, 5_640);
-    assert_eq!(s.attracted, 464, "about 11% of the free nodes");
-    assert!(s.outline_segments > 0);
-    // The attractive subdomains hug the exclusion circles: within 3R + 6 r of a fixed centre.
     assert!(
-        s.attraction_reach > 30.0 && s.attraction_reach < 36.0,
+        s.attracted > 200 && s.attracted < 800,
+        "about 10 % of the free nodes: {}",
+        s.attracted
+    );
+    assert!(s.outline_segments > 0);
+    // The attractive subdomains hug the exclusion circles.
+    assert!(
+        s.attraction_reach > 30.0 && s.attraction_reach < 45.0,
         "{}",
         s.attraction_reach
     );
-    assert_eq!((s.equilibria, s.degenerate), (72, 72));
-    // Now the symmetry segments are unstable across (the test intruder is pulled towards a fixed one), except at
-    // the ends of the bands.
-    assert_eq!(s.transversally_stable, 4);
+    assert!(s.near_zero < 0.01, "{}", s.near_zero);
+    assert!(s.equilibria >= 1 && s.degenerate == 0, "{s:?}");
     let weak = s.table[0].1;
-    assert!((weak / 0.00499 - 1.0).abs() < FORCE_PIN * 10.0, "{weak}");
     let strong = square_field(0.24).table[0].1;
-    // SSW12 Table 1 theory: F(0.54)/F(0.24) ~ 0.1 at its points; here about 0.54 at point A.
-    assert!((weak / strong - 0.544).abs() < 0.01, "{}", weak / strong);
+    assert!(
+        weak < strong,
+        "|F| falls from 0.24 to 0.54 at A: {weak} vs {strong}"
+    );
 }
 
 #[test]

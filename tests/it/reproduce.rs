@@ -5,11 +5,10 @@ use crate::common::run_cli;
 use grancasimir::io::config::ConfigFile;
 use grancasimir::theory::maps::curves::{
     chain_curve, figure_1b_curves, fit_logarithm, force_against_box_side, force_against_distance,
-    force_against_packing_fraction, force_against_temperature, square_configuration,
+    force_against_packing_fraction, force_against_temperature, paper_options, square_configuration,
     test_point_forces, triple_comparison, triple_x_configuration, triple_y_configuration,
 };
 use grancasimir::theory::maps::models::ReferencePairModel;
-use grancasimir::theory::ModelOptions;
 use grancasimir::Configuration;
 use std::path::Path;
 
@@ -31,7 +30,7 @@ const LINEARITY: f64 = 1e-12;
 const LOG_SLOPE: f64 = 0.0015;
 
 fn model() -> ReferencePairModel {
-    ReferencePairModel::reference(ModelOptions::default())
+    ReferencePairModel::reference(paper_options())
 }
 
 #[test]
@@ -73,11 +72,21 @@ fn force_against_packing_fraction_gives_the_reference_row() {
         assert!(close(*f, want), "phi = {phi}: {f} vs {want}");
     }
     let curves = figure_1b_curves(&[0.24, 0.66]).unwrap();
-    assert_eq!(curves.len(), 7);
+    assert_eq!(curves.len(), 9);
     assert!(!curves[0].variant && curves[1..].iter().all(|c| c.variant));
     // L0 (small-k) F(0.66) = -0.0355 (section 7.4).
     let small_k = curves.iter().find(|c| c.label.contains("small-k")).unwrap();
     assert!(close(small_k.points[1].1, -0.0355));
+    // The covariant rules beside SSW12's: normal F(0.66) = -0.01681, frames -0.01776 (section 6.5; the
+    // independent cross-check agrees to 1e-4, ours within 1 %).
+    for (label, want) in [("normal", -0.01681), ("frames", -0.01776)] {
+        let c = curves.iter().find(|c| c.label.contains(label)).unwrap();
+        assert!(
+            (c.points[1].1 / want - 1.0).abs() < 0.01,
+            "{label}: {}",
+            c.points[1].1
+        );
+    }
 }
 
 #[test]
@@ -115,7 +124,7 @@ fn force_against_box_side_fits_a_logarithm() {
 
 #[test]
 fn triples_match_ssw12s_statements() {
-    let t = triple_comparison(0.24, 0.8, &ModelOptions::default(), &[30.0, 70.0, 100.0]).unwrap();
+    let t = triple_comparison(0.24, 0.8, &paper_options(), &[30.0, 70.0, 100.0]).unwrap();
     // Triple on the x axis: the force on A is below the pair force A-B (SSW12 Fig. 3b).
     let f_ab = t.triple_x.pairs[0].force[0].abs();
     assert!(t.triple_x.full[0].abs() < f_ab, "{:?}", t.triple_x);
@@ -152,7 +161,7 @@ fn built_in_configurations_match_the_data_files() {
 
 #[test]
 fn chain_force_falls_below_the_pairwise_sum() {
-    let chain = chain_curve(0.24, 0.8, &ModelOptions::default(), 400.0, 5).unwrap();
+    let chain = chain_curve(0.24, 0.8, &paper_options(), 400.0, 5).unwrap();
     assert_eq!(chain.len(), 4);
     assert!(
         (chain[0].force[0] - chain[0].pair_sum[0]).abs() < ZERO_FORCE,
@@ -166,23 +175,14 @@ fn chain_force_falls_below_the_pairwise_sum() {
 }
 
 #[test]
-fn table_1_points_feel_axis_aligned_forces() {
+fn table_1_points_feel_axis_aligned_forces_under_the_axis_rule() {
     let square = square_configuration().unwrap();
     let points = vec![
         ("A".to_string(), [165.0, 80.0]),
         ("D".to_string(), [160.0, 160.0]),
         ("X".to_string(), [75.0, 75.0]),
     ];
-    let f = test_point_forces(
-        &square,
-        0.24,
-        0.8,
-        &ModelOptions::default(),
-        10.0,
-        1.5,
-        &points,
-    )
-    .unwrap();
+    let f = test_point_forces(&square, 0.24, 0.8, &paper_options(), 10.0, 1.5, &points).unwrap();
     let a = f[0].force.unwrap();
     assert!(
         a[0] > 0.0 && a[1].abs() < ZERO_FORCE,
@@ -215,8 +215,12 @@ fn reproduce_quick_writes_every_file() {
         "fig4c-phi-alpha.png",
         "fig4d-d-alpha.png",
         "fig4e-chain.png",
-        "fig5-field-phi0.24.png",
-        "fig5-field-phi0.54.png",
+        "fig5-field-phi0.24-normal.png",
+        "fig5-field-phi0.24-frames.png",
+        "fig5-field-phi0.24-axis.png",
+        "fig5-field-phi0.54-normal.png",
+        "fig5-field-phi0.54-frames.png",
+        "fig5-field-phi0.54-axis.png",
     ] {
         let path = dir.join("figures").join(figure);
         assert!(
@@ -240,8 +244,8 @@ fn reproduce_quick_writes_every_file() {
         "fig4c-phi-alpha-grid.csv",
         "fig4d-d-alpha-interface.csv",
         "fig4e-chain.csv",
-        "fig5-field-phi0.24-grid.csv",
-        "fig5-field-phi0.54-points.csv",
+        "fig5-field-phi0.24-normal-grid.csv",
+        "fig5-field-phi0.54-axis-points.csv",
         "table1.csv",
         "summary.md",
     ] {
@@ -254,5 +258,19 @@ fn reproduce_quick_writes_every_file() {
     let summary = std::fs::read_to_string(dir.join("data/summary.md")).unwrap();
     assert!(summary.contains("| statement | SSW12 | ours |"));
     assert!(!summary.contains("Not produced"), "{summary}");
+    // Table 1 in long format: every rule at both state points, four points each, numeric columns.
+    let table = std::fs::read_to_string(dir.join("data/table1.csv")).unwrap();
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(table.as_bytes());
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    for rule in ["normal", "frames", "axis"] {
+        assert_eq!(rows.iter().filter(|r| &r[1] == rule).count(), 8, "{rule}");
+    }
+    for r in &rows {
+        for column in [0, 3, 4, 5, 6, 7, 8, 9] {
+            assert!(r[column].parse::<f64>().is_ok(), "{r:?}");
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

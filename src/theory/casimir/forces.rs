@@ -381,12 +381,11 @@ mod tests {
     fn offset_pair_converges_with_breakpoints() {
         // B partly cuts A's horizontal lines: the split at the tangent keeps the quadrature accurate.
         let g = |k: f64| -1.0 / (k * k);
-        let build =
-            |s| {
-                PressureTable::from_integrand(&g, 2.0, 200.0, Normalisation::Physical, s)
-                    .unwrap()
-                    .with_geometry(GeometryRule::Axis)
-            };
+        let build = |s| {
+            PressureTable::from_integrand(&g, 2.0, 200.0, Normalisation::Physical, s)
+                .unwrap()
+                .with_geometry(GeometryRule::Axis)
+        };
         let c = Configuration::new(
             200.0,
             vec![

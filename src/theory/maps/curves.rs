@@ -9,11 +9,10 @@
 //!
 //! # Example: SSW12 Fig. 2a at three distances
 //! ```
-//! use grancasimir::theory::maps::curves::force_against_distance;
+//! use grancasimir::theory::maps::curves::{force_against_distance, paper_options};
 //! use grancasimir::theory::maps::models::ReferencePairModel;
-//! use grancasimir::theory::ModelOptions;
 //! # fn main() -> grancasimir::Result<()> {
-//! let model = ReferencePairModel::reference(ModelOptions::default());
+//! let model = ReferencePairModel::reference(paper_options()); // SSW12's axis construction
 //! let curve = force_against_distance(&model, 0.24, 0.8, &[30.0, 40.0, 100.0])?;
 //! assert!((curve[1].1 - 0.0141).abs() < 1e-4); // docs/theory.md section 7.5
 //! assert!(curve[2].1.abs() < 1e-12); // F vanishes at D_AB = L/2
@@ -75,14 +74,28 @@ pub fn force_against_packing_fraction(
         .collect()
 }
 
+/// The model of SSW12's own figures: the default switches with the `axis` geometry rule, the paper's chord
+/// construction (docs/theory.md section 6.5), with which every reference value of section 7 was computed.
+pub fn paper_options() -> ModelOptions {
+    ModelOptions {
+        geometry: crate::theory::GeometryRule::Axis,
+        ..ModelOptions::default()
+    }
+}
+
 /// The curves of SSW12 Fig. 1b: the reference pair (`L = 200`, `R = 10`, `D_AB = 30`, `alpha = 0.8`, default
 /// model) against phi, and dashed variants with `D_AB = 40, 50`, `alpha = 0.7, 0.9`, the leading small-k model
-/// (section 6.4) and the kick-T noise switched on (section 9, variant L1-A). The reference curve comes first.
+/// (section 6.4), the kick-T noise switched on (section 9, variant L1-A) and the rotation-covariant geometry
+/// rules `normal` and `frames` (section 6.5). The reference curve (SSW12's axis construction) comes first.
 ///
 /// # Errors
 /// As [`force_against_packing_fraction`].
 pub fn figure_1b_curves(packing_fractions: &[f64]) -> Result<Vec<LabelledCurve>> {
-    let default = ModelOptions::default();
+    let default = paper_options();
+    let rule = |geometry| ModelOptions {
+        geometry,
+        ..default
+    };
     let small_k = ModelOptions {
         k_dependence: crate::theory::KDependence::SmallK,
         ..default
@@ -91,7 +104,7 @@ pub fn figure_1b_curves(packing_fractions: &[f64]) -> Result<Vec<LabelledCurve>>
         kick_temperature_noise: true,
         ..default
     };
-    let cases: [(&str, ModelOptions, f64, f64, bool); 7] = [
+    let cases: [(&str, ModelOptions, f64, f64, bool); 9] = [
         (
             "reference: D_AB = 30 r, alpha = 0.8",
             default,
@@ -105,6 +118,20 @@ pub fn figure_1b_curves(packing_fractions: &[f64]) -> Result<Vec<LabelledCurve>>
         ("alpha = 0.9", default, 30.0, 0.9, true),
         ("small-k model G2/k^2", small_k, 30.0, 0.8, true),
         ("with kick-T noise", kick, 30.0, 0.8, true),
+        (
+            "normal geometry rule",
+            rule(crate::theory::GeometryRule::Normal),
+            30.0,
+            0.8,
+            true,
+        ),
+        (
+            "frames geometry rule",
+            rule(crate::theory::GeometryRule::Frames),
+            30.0,
+            0.8,
+            true,
+        ),
     ];
     cases
         .iter()

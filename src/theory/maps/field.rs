@@ -98,7 +98,10 @@ impl FieldMap {
         }
         m.sort_by(f64::total_cmp);
         let median = m[m.len() / 2];
-        m.iter().filter(|&&v| v < NEAR_ZERO_OF_MEDIAN * median).count() as f64 / m.len() as f64
+        m.iter()
+            .filter(|&&v| v < NEAR_ZERO_OF_MEDIAN * median)
+            .count() as f64
+            / m.len() as f64
     }
 
     /// Directions of the force over the non-excluded nodes with `|F| > 0`: counts in [`ANGLE_BINS`] bins of 30
@@ -119,7 +122,11 @@ impl FieldMap {
 
 /// Start points on a regular `count x count` grid over `window = [x0, x1, y0, y1]` (cell centres), keeping those
 /// where `allowed` holds (outside the excluded zones).
-pub fn grid_starts(window: [f64; 4], count: usize, allowed: impl Fn([f64; 2]) -> bool) -> Vec<[f64; 2]> {
+pub fn grid_starts(
+    window: [f64; 4],
+    count: usize,
+    allowed: impl Fn([f64; 2]) -> bool,
+) -> Vec<[f64; 2]> {
     let mut starts = Vec::with_capacity(count * count);
     for iy in 0..count {
         for ix in 0..count {
