@@ -997,13 +997,20 @@ fn figure_5(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
     for rule in GeometryRule::ALL {
         for phi in [0.24, 0.54] {
             let name = format!("fig5-field-phi{phi}-{}", rule.name());
+            // The frames rule costs about 100 times the normal rule per force (an angular average of chord
+            // constructions): a coarser grid keeps `reproduce` within its time.
+            let nodes = if rule == GeometryRule::Frames {
+                (res.field_grid / 4).max(8)
+            } else {
+                res.field_grid
+            };
             let mut args = field::Args {
                 config: config.clone(),
                 test_radius: TEST_RADIUS,
                 exclusion_factor: EXCLUSION_FACTOR,
                 grid: Some(phase::GridSize {
-                    nx: res.field_grid,
-                    ny: res.field_grid,
+                    nx: nodes,
+                    ny: nodes,
                 }),
                 out: Some(layout.data.join(&name)),
                 plot: Some(layout.figures.join(format!("{name}.png"))),
@@ -1013,6 +1020,8 @@ fn figure_5(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
             args.flags.switches.geometry = Some(rule);
             if res.field_grid < 40 {
                 args.seeds = 3;
+            } else if rule == GeometryRule::Frames {
+                args.seeds = 5;
             }
             let f = field::execute(&args)?;
             out.files.extend(f.files.iter().cloned());

@@ -33,13 +33,19 @@ use std::f64::consts::{FRAC_PI_4, PI, TAU};
 const FULL_RULE_WIDTH: f64 = FRAC_PI_4;
 
 impl PressureTable {
-    /// The sin-substituted rule for a piece of width `width` out of a reference width `full`.
-    fn rule_for(&self, width: f64, full: f64) -> &[(f64, f64)] {
+    /// The sin-substituted rule for a piece of width `width` out of a reference width `full`, from `rules` (of
+    /// increasing order).
+    fn rule_for<'a>(
+        &self,
+        rules: &'a [Vec<(f64, f64)>],
+        width: f64,
+        full: f64,
+    ) -> &'a [(f64, f64)] {
         let needed = self.settings().surface_nodes as f64 * width / full;
-        self.surface_rules
+        rules
             .iter()
             .find(|r| r.len() as f64 >= needed)
-            .unwrap_or(&self.surface_rules[self.surface_rules.len() - 1])
+            .unwrap_or(&rules[rules.len() - 1])
     }
 
     /// The force on intruder `index` under the `normal` rule (T_0/r).
@@ -60,20 +66,36 @@ impl PressureTable {
             }
         }
         let segments = circular_segments(edges, TAU);
+        // Each obstacle's shadow as an interval of [0, 2 pi), split in two where it wraps through 0.
+        let mut shadows: Vec<(f64, f64, usize)> = Vec::with_capacity(2 * obstacles.len());
+        for (j, o) in obstacles.iter().enumerate() {
+            let (bearing, half) = (o.bearing(), o.half_angle());
+            let lo = wrap_angle(bearing - half, TAU);
+            let hi = lo + 2.0 * half;
+            shadows.push((lo, hi.min(TAU), j));
+            if hi > TAU {
+                shadows.push((0.0, hi - TAU, j));
+            }
+        }
         let mut covering: Vec<&Obstacle> = Vec::with_capacity(obstacles.len());
         let mut total = [0.0, 0.0];
         for (start, end) in segments {
             let (centre, half) = (0.5 * (start + end), 0.5 * (end - start));
+            let wrapped = wrap_angle(centre, TAU);
             covering.clear();
-            covering.extend(obstacles.iter().filter(|o| {
-                let off = (centre - o.bearing() + PI).rem_euclid(TAU) - PI;
-                off.abs() < o.half_angle()
-            }));
+            covering.extend(
+                shadows
+                    .iter()
+                    .filter(|&&(lo, hi, _)| lo <= wrapped && wrapped < hi)
+                    .map(|&(_, _, j)| &obstacles[j]),
+            );
             if covering.is_empty() {
                 continue;
             }
             let mut sum = [0.0, 0.0];
-            for &(sine, weight) in self.rule_for(end - start, FULL_RULE_WIDTH) {
+            for &(sine, weight) in
+                self.rule_for(&self.covariant_rules, end - start, FULL_RULE_WIDTH)
+            {
                 let phi = centre + half * sine;
                 let n = [phi.cos(), phi.sin()];
                 let free = covering
@@ -112,7 +134,8 @@ impl PressureTable {
         for (start, end) in circular_segments(edges, PI) {
             let (centre, half) = (0.5 * (start + end), 0.5 * (end - start));
             let mut sum = [0.0, 0.0];
-            for &(sine, weight) in self.rule_for(end - start, FULL_RULE_WIDTH) {
+            for &(sine, weight) in self.rule_for(&self.surface_rules, end - start, FULL_RULE_WIDTH)
+            {
                 let theta = centre + half * sine;
                 let e = [theta.cos(), theta.sin()];
                 let along = self.strip_force(&obstacles, radius, box_side, e);
@@ -160,7 +183,7 @@ impl PressureTable {
                 continue;
             }
             let mut sum = 0.0;
-            for &(sine, weight) in self.rule_for(2.0 * half, 2.0 * radius) {
+            for &(sine, weight) in self.rule_for(&self.surface_rules, 2.0 * half, 2.0 * radius) {
                 let s = centre + half * sine;
                 let own = (radius * radius - s * s).max(0.0).sqrt();
                 let (mut forward, mut backward) = (box_side, box_side);
@@ -181,13 +204,16 @@ impl PressureTable {
     }
 }
 
-/// The pieces `[a, b]` into which the points `edges` (each in `[0, period)`) cut the circle `[0, period)`, with
-/// the piece across `0` split there; pieces shorter than `1e-13 period` are dropped.
+/// The pieces `[a, b]` into which the points `edges` (each in `[0, period)`) cut the circle of length `period`:
+/// between consecutive points, the last piece running on past `period` to the first point (so no artificial cut
+/// at 0); the whole circle when there are no points. Pieces shorter than `1e-13 period` are dropped.
 fn circular_segments(mut edges: Vec<f64>, period: f64) -> Vec<(f64, f64)> {
-    edges.push(0.0);
-    edges.push(period);
     edges.sort_by(f64::total_cmp);
     edges.dedup_by(|a, b| (*a - *b).abs() <= 1e-13 * period);
+    let Some(&first) = edges.first() else {
+        return vec![(0.0, period)];
+    };
+    edges.push(first + period);
     edges
         .windows(2)
         .filter(|w| w[1] - w[0] > 1e-13 * period)

@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 use crate::geometry::chords::{breakpoints, Axis};
 use crate::geometry::{minimum_image, Configuration};
 use crate::theory::GeometryRule;
+use rayon::prelude::*;
 
 /// The force on one intruder (Cartesian components along `+x` and `+y`, in T_0/r).
 #[derive(Debug, Clone, PartialEq)]
@@ -55,14 +56,23 @@ impl PressureTable {
     /// A configuration whose box side differs from the table's (`p_f` depends on `L` through `k_L = 2 pi/L`).
     pub fn forces(&self, configuration: &Configuration) -> Result<Vec<IntruderForce>> {
         self.check_box(configuration)?;
-        Ok((0..configuration.intruders().len())
+        // The covariant rules' intruders in parallel (rayon) from four on: each is independent, the order of the
+        // result is kept (the axis rule is fast enough that threads cost more than they save).
+        let n = configuration.intruders().len();
+        let force = |i: usize| self.force_unchecked(configuration, i);
+        let forces: Vec<[f64; 2]> = if n >= 4 && self.geometry() != GeometryRule::Axis {
+            (0..n).into_par_iter().map(force).collect()
+        } else {
+            (0..n).map(force).collect()
+        };
+        Ok((0..n)
             .map(|i| {
                 let intruder = &configuration.intruders()[i];
                 IntruderForce {
                     name: intruder.name.clone(),
                     center: intruder.center,
                     radius: intruder.radius,
-                    force: self.force_unchecked(configuration, i),
+                    force: forces[i],
                 }
             })
             .collect())

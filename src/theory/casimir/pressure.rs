@@ -131,6 +131,9 @@ pub struct PressureTable {
     /// Surface rules in `theta` on `[-pi/2, pi/2]`, `(sin theta, w cos theta)` per node, of increasing order
     /// (see the forces module): `surface_nodes / 4`, `/ 3`, `/ 2` and `/ 1`, at least [`MIN_SEGMENT_NODES`] each.
     pub(super) surface_rules: Vec<Vec<(f64, f64)>>,
+    /// The same kind of rules for the covariant geometry rules, down to a few nodes for narrow angular pieces:
+    /// orders `surface_nodes / 8, / 6, / 4, / 3, / 2, / 1` (at least 3 each).
+    pub(super) covariant_rules: Vec<Vec<(f64, f64)>>,
 }
 
 impl PressureTable {
@@ -220,23 +223,15 @@ impl PressureTable {
             Normalisation::Physical => 1.0 / (PI * PI),
             Normalisation::Literal => 1.0,
         };
-        let mut surface_rules = Vec::with_capacity(4);
-        for order in [
-            settings.surface_nodes.div_ceil(4),
-            settings.surface_nodes.div_ceil(3),
-            settings.surface_nodes.div_ceil(2),
-            settings.surface_nodes,
-        ] {
-            let order = order.max(MIN_SEGMENT_NODES.min(settings.surface_nodes));
-            surface_rules.push(
-                GaussLegendre::cached(order)?
-                    .scaled(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2)
-                    .map(|(theta, w)| (theta.sin(), w * theta.cos()))
-                    .collect(),
-            );
-        }
+        let n = settings.surface_nodes;
+        let surface_rules = sine_rules(
+            [n.div_ceil(4), n.div_ceil(3), n.div_ceil(2), n]
+                .map(|order| order.max(MIN_SEGMENT_NODES.min(n))),
+        )?;
+        let covariant_rules = sine_rules([8, 6, 4, 3, 2, 1].map(|d| n.div_ceil(d).max(3)))?;
         Ok(PressureTable {
             surface_rules,
+            covariant_rules,
             box_side,
             cutoff_length,
             normalisation,
@@ -304,6 +299,20 @@ impl PressureTable {
             + h11 * self.step * self.slopes[i + 1];
         self.prefactor * p
     }
+}
+
+/// Gauss-Legendre rules of the given orders on `theta` in `[-pi/2, pi/2]`, as `(sin theta, w cos theta)` per node:
+/// the substitution `s = c + h sin theta` of a segment `[c - h, c + h]` (surface offsets or angles).
+fn sine_rules<const N: usize>(orders: [usize; N]) -> Result<Vec<Vec<(f64, f64)>>> {
+    orders
+        .iter()
+        .map(|&order| {
+            Ok(GaussLegendre::cached(order)?
+                .scaled(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2)
+                .map(|(theta, w)| (theta.sin(), w * theta.cos()))
+                .collect())
+        })
+        .collect()
 }
 
 #[cfg(test)]
