@@ -455,32 +455,25 @@ proptest! {
 fn config_range_errors_name_the_file() {
     let base = scratch("config");
     let path = base.join("bad.toml");
-    std::fs::write(&path, "phi = 0.95\nalpha = 0.8\n").unwrap();
-    let o = run_cli(&[
-        "md",
-        path.to_str().unwrap(),
-        "--out",
-        base.join("o").to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("bad.toml") && stderr(&o).contains("phi"),
-        "{}",
-        stderr(&o)
-    );
-    std::fs::write(&path, "phi = 0.3\nalpha = 0.8\n[md]\ntau = -1.0\n").unwrap();
-    let o = run_cli(&[
-        "md",
-        path.to_str().unwrap(),
-        "--out",
-        base.join("o").to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("bad.toml") && stderr(&o).contains("tau"),
-        "{}",
-        stderr(&o)
-    );
+    // A range error in a state key and one in the [md] table: each names the file and the key.
+    for (text, key) in [
+        ("phi = 0.95\nalpha = 0.8\n", "phi"),
+        ("phi = 0.3\nalpha = 0.8\n[md]\ntau = -1.0\n", "tau"),
+    ] {
+        std::fs::write(&path, text).unwrap();
+        let o = run_cli(&[
+            "md",
+            path.to_str().unwrap(),
+            "--out",
+            base.join("o").to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains("bad.toml") && stderr(&o).contains(key),
+            "{}",
+            stderr(&o)
+        );
+    }
     assert!(!base.join("o").exists());
     let _ = std::fs::remove_dir_all(&base);
 }
