@@ -13,8 +13,7 @@ use crate::plot::vector_field::{
     draw_field, Arrow, Background, Disk, FieldFigure, MarkedPoint, Marker,
 };
 use crate::theory::maps::field::{
-    compute_field, grid_starts, ring_starts, FieldGrid, FieldMap, PointForce, ANGLE_BINS,
-    NEAR_ZERO_OF_MEDIAN,
+    compute_field, grid_starts, ring_starts, FieldGrid, FieldMap, PointForce, NEAR_ZERO_OF_MEDIAN,
 };
 use crate::theory::maps::models::TestIntruderField;
 use crate::{Configuration, Error};
@@ -629,7 +628,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         map.near_zero_fraction(),
         map.angle_histogram()
     );
-    debug_assert_eq!(map.angle_histogram().len(), ANGLE_BINS);
     let count = |k: EquilibriumKind| map.equilibria.iter().filter(|e| e.kind == k).count();
     println!(
         "equilibria: {} (stable {}, unstable {}, saddle {}, degenerate {}; degenerate = one zero eigenvalue, \

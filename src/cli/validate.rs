@@ -149,25 +149,11 @@ fn compare_geometry(sources: &[PathBuf], out: Option<&std::path::Path>) -> anyho
             &columns,
             &comparison.rows(),
         )?;
-        let fits: Vec<Vec<String>> = comparison
-            .fits
-            .iter()
-            .map(|f| {
-                vec![
-                    f.rule.name().to_string(),
-                    f.components.to_string(),
-                    f.chi2_physical.to_string(),
-                    f.amplitude.0.to_string(),
-                    f.amplitude.1.to_string(),
-                    f.chi2_fitted.to_string(),
-                ]
-            })
-            .collect();
         crate::io::csv_out::write_text_table(
             Some(&dir.join("geometry-fits.csv")),
             &["chi^2 of each geometry rule against every MD force component: at A = 1 and with one fitted amplitude A".to_string()],
-            &["rule", "components", "chi2_physical", "amplitude", "amplitude_error", "chi2_fitted"],
-            &fits,
+            &GeometryComparison::FIT_COLUMNS,
+            &comparison.fit_rows(),
         )?;
         eprintln!(
             "wrote geometry.md, geometry.csv, geometry-fits.csv in {}",

@@ -429,6 +429,33 @@ impl GeometryComparison {
         c
     }
 
+    /// Column names of [`GeometryComparison::fit_rows`].
+    pub const FIT_COLUMNS: [&'static str; 6] = [
+        "rule",
+        "components",
+        "chi2_physical",
+        "amplitude",
+        "amplitude_error",
+        "chi2_fitted",
+    ];
+
+    /// One row per rule: components, chi^2 at `A = 1`, the fitted `A` with its error, chi^2 with `A` fitted.
+    pub fn fit_rows(&self) -> Vec<Vec<String>> {
+        self.fits
+            .iter()
+            .map(|f| {
+                vec![
+                    f.rule.name().to_string(),
+                    f.components.to_string(),
+                    f.chi2_physical.to_string(),
+                    f.amplitude.0.to_string(),
+                    f.amplitude.1.to_string(),
+                    f.chi2_fitted.to_string(),
+                ]
+            })
+            .collect()
+    }
+
     /// One row per point: the MD force with errors and the theory at `T_s` under each rule (T_0/r).
     pub fn rows(&self) -> Vec<Vec<String>> {
         self.points
