@@ -108,18 +108,19 @@ impl StatePoint {
         if !(alpha.is_finite() && alpha > 0.0 && alpha <= 1.0) {
             return Err(Error::out_of_range("alpha", alpha, "0 < alpha <= 1"));
         }
-        if !(self.disk_radius.is_finite() && self.disk_radius > 0.0) {
+        // Bounded like xi and the temperature: r^2 and n = phi / (pi r^2) must stay finite and non-zero.
+        if !(1e-50..=1e50).contains(&self.disk_radius) {
             return Err(Error::out_of_range(
                 "radius",
                 self.disk_radius,
-                "radius > 0 (finite)",
+                "1e-50 <= radius <= 1e50",
             ));
         }
-        if !(self.disk_mass.is_finite() && self.disk_mass > 0.0) {
+        if !(1e-50..=1e50).contains(&self.disk_mass) {
             return Err(Error::out_of_range(
                 "mass",
                 self.disk_mass,
-                "mass > 0 (finite)",
+                "1e-50 <= mass <= 1e50",
             ));
         }
         match self.driving {
