@@ -92,17 +92,25 @@ impl PressureTable {
             if covering.is_empty() {
                 continue;
             }
+            // The segments are split where the free length crosses r* and L, so one ray tells which side the
+            // whole segment is on: beyond L the excess vanishes, below r* it is the constant -p(L).
+            let n = [centre.cos(), centre.sin()];
+            let free = first_hit(&covering, n) - radius;
+            if free >= box_side {
+                continue;
+            }
+            if free <= self.cutoff_length() {
+                total[0] -= capped * (end.sin() - start.sin());
+                total[1] -= capped * (start.cos() - end.cos());
+                continue;
+            }
             let mut sum = [0.0, 0.0];
             for &(sine, weight) in
                 self.rule_for(&self.covariant_rules, end - start, FULL_RULE_WIDTH)
             {
                 let phi = centre + half * sine;
                 let n = [phi.cos(), phi.sin()];
-                let free = covering
-                    .iter()
-                    .filter_map(|o| o.hit(n))
-                    .fold(f64::INFINITY, f64::min)
-                    - radius;
+                let free = first_hit(&covering, n) - radius;
                 let excess = self.pressure(free.min(box_side)) - capped;
                 sum[0] += weight * excess * n[0];
                 sum[1] += weight * excess * n[1];
@@ -219,4 +227,13 @@ fn circular_segments(mut edges: Vec<f64>, period: f64) -> Vec<(f64, f64)> {
         .filter(|w| w[1] - w[0] > 1e-13 * period)
         .map(|w| (w[0], w[1]))
         .collect()
+}
+
+/// Distance from the intruder's centre along `direction` to the first of `obstacles` it meets (infinite if none).
+#[inline]
+fn first_hit(obstacles: &[&Obstacle], direction: [f64; 2]) -> f64 {
+    obstacles
+        .iter()
+        .filter_map(|o| o.hit(direction))
+        .fold(f64::INFINITY, f64::min)
 }
