@@ -223,6 +223,7 @@ fn stop_text(
         StopReason::LengthLimit => "length-limit",
         StopReason::StepLimit => "step-limit",
         StopReason::StepUnderflow => "step-underflow",
+        StopReason::Captured => "equilibrium",
     }
 }
 
@@ -421,8 +422,9 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
         }
         let mut h = header.clone();
         h.push(format!(
-            "trajectories: overdamped dx/dt = F (unit mobility), Dormand-Prince 5(4), rtol = atol = {:e}; stop: why the path ended",
-            args.ode_tolerance
+            "trajectories: overdamped dx/dt = F (unit mobility), Dormand-Prince 5(4), rtol = atol = {:e}; stop: why the path ended (equilibrium: within {} grid spacings of a stable equilibrium)",
+            args.ode_tolerance,
+            crate::theory::maps::field::CAPTURE_OF_SPACING
         ));
         crate::cli::force::write_csv(
             &path,

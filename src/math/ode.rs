@@ -15,6 +15,8 @@ pub enum StopReason {
     StepLimit,
     /// The step size underflowed (stiffness or a discontinuity in `v`).
     StepUnderflow,
+    /// The path reached a point the caller's capture test accepted (e.g. close to a known stable equilibrium).
+    Captured,
 }
 
 /// Settings of [`integrate_planar`].
@@ -124,6 +126,23 @@ pub fn integrate_planar<F>(v: F, start: [f64; 2], settings: &OdeSettings) -> Pat
 where
     F: Fn([f64; 2]) -> Option<[f64; 2]>,
 {
+    integrate_planar_until(v, start, settings, |_| false)
+}
+
+/// [`integrate_planar`] that also stops, with [`StopReason::Captured`], at the first point (the start included)
+/// where `captured` is true. Near a weak stable node the speed decays as `exp(-|lambda| t)` and a path creeps for
+/// thousands of steps before it counts as stationary; capturing it within a small radius of the node ends it
+/// there.
+pub fn integrate_planar_until<F, C>(
+    v: F,
+    start: [f64; 2],
+    settings: &OdeSettings,
+    captured: C,
+) -> Path
+where
+    F: Fn([f64; 2]) -> Option<[f64; 2]>,
+    C: Fn([f64; 2]) -> bool,
+{
     let mut points = vec![start];
     let mut times = vec![0.0];
     let Some(mut k_first) = v(start) else {
@@ -133,6 +152,13 @@ where
             stop: StopReason::Excluded,
         };
     };
+    if captured(start) {
+        return Path {
+            points,
+            times,
+            stop: StopReason::Captured,
+        };
+    }
     let mut x = start;
     let mut t = 0.0;
     let mut length = 0.0;
@@ -210,6 +236,13 @@ where
             times.push(t);
             k_first = k[6];
             steps += 1;
+            if captured(x) {
+                return Path {
+                    points,
+                    times,
+                    stop: StopReason::Captured,
+                };
+            }
             if length >= settings.max_length {
                 return Path {
                     points,
@@ -244,6 +277,29 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_slow_node_is_captured_within_the_radius_instead_of_creeping() {
+        // dx/dt = -1e-4 x: stationary (speed below 1e-6 of the start) only after t = 1.4e5.
+        let slow = |x: [f64; 2]| Some([-1e-4 * x[0], -1e-4 * x[1]]);
+        let radius = 1e-3;
+        let path = integrate_planar_until(slow, [1.0, 0.5], &OdeSettings::default(), |x| {
+            x[0].hypot(x[1]) < radius
+        });
+        assert_eq!(path.stop, StopReason::Captured);
+        let last = path.points.last().unwrap();
+        assert!(last[0].hypot(last[1]) < radius, "{last:?}");
+        let before = path.points[path.points.len() - 2];
+        assert!(
+            before[0].hypot(before[1]) >= radius,
+            "stops at the first captured point"
+        );
+        let at_start = integrate_planar_until(slow, [0.0, 0.0], &OdeSettings::default(), |_| true);
+        assert_eq!(
+            (at_start.points.len(), at_start.stop),
+            (1, StopReason::Captured)
+        );
+    }
 
     #[test]
     fn linear_decay_matches_exponential() {

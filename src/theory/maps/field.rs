@@ -7,9 +7,13 @@
 
 use crate::geometry::minimum_image;
 use crate::math::contour::zero_contour;
-use crate::math::fixed_points::{find_equilibria, Equilibrium};
-use crate::math::ode::{integrate_planar, OdeSettings, Path};
+use crate::math::fixed_points::{find_equilibria, Equilibrium, EquilibriumKind};
+use crate::math::ode::{integrate_planar_until, OdeSettings, Path};
 use rayon::prelude::*;
+
+/// A trajectory ends, captured, once it comes within this fraction of the grid spacing of a stable equilibrium
+/// (well below a pixel of the figure).
+pub const CAPTURE_OF_SPACING: f64 = 0.05;
 
 /// A rectangular sampling grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -272,7 +276,7 @@ where
         1.0
     };
     // Zeros on a force-free plateau (identically zero Jacobian) are not isolated equilibria: drop them.
-    let equilibria = find_equilibria(
+    let equilibria: Vec<Equilibrium> = find_equilibria(
         force,
         &grid.xs,
         &grid.ys,
@@ -283,11 +287,22 @@ where
     .into_iter()
     .filter(|e| e.jacobian.iter().flatten().any(|v| *v != 0.0))
     .collect();
+    // A path that comes within a small fraction of the grid spacing of a stable equilibrium has reached it.
+    let capture = CAPTURE_OF_SPACING * spacing;
+    let stable: Vec<[f64; 2]> = equilibria
+        .iter()
+        .filter(|e| e.kind == EquilibriumKind::Stable)
+        .map(|e| e.position)
+        .collect();
     let trajectories = starts
         .par_iter()
         .map(|&s| Trajectory {
             start: s,
-            path: integrate_planar(force, s, ode),
+            path: integrate_planar_until(force, s, ode, |x| {
+                stable
+                    .iter()
+                    .any(|e| (x[0] - e[0]).hypot(x[1] - e[1]) < capture)
+            }),
         })
         .collect();
     FieldMap {
@@ -313,7 +328,6 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::fixed_points::EquilibriumKind;
 
     #[test]
     fn a_central_attractor_has_one_stable_point_and_converging_paths() {
