@@ -59,6 +59,10 @@ pub struct Args {
     /// geometry.csv and geometry-fits.csv to --out and prints the report.
     #[arg(long, value_name = "DIR,...", value_delimiter = ',', conflicts_with_all = ["full", "quick", "plan", "rebuild", "resume"])]
     pub compare_geometry: Option<Vec<PathBuf>>,
+    /// Geometry rule of the theory's forces in the report (docs/theory.md section 6.5; overrides the plan's
+    /// `geometry`, default normal). With --rebuild, the report of the saved run is rebuilt under this rule.
+    #[arg(long, value_enum, conflicts_with_all = ["resume", "compare_geometry"])]
+    pub geometry: Option<crate::theory::GeometryRule>,
 }
 
 /// The plan and mode saved in the run folder `dir`.
@@ -81,8 +85,14 @@ fn saved_plan(dir: &std::path::Path) -> anyhow::Result<(ValidationPlan, Mode)> {
 }
 
 /// Rebuild the report of `dir` from its saved points (finished, or partial for an interrupted point).
-fn rebuild(dir: &std::path::Path) -> anyhow::Result<()> {
-    let (plan, mode) = saved_plan(dir)?;
+fn rebuild(
+    dir: &std::path::Path,
+    geometry: Option<crate::theory::GeometryRule>,
+) -> anyhow::Result<()> {
+    let (mut plan, mode) = saved_plan(dir)?;
+    if let Some(g) = geometry {
+        plan.geometry = g;
+    }
     let folder = RunFolder::new(dir, plan.checkpoint_minutes);
     let mut points = Vec::new();
     for p in plan.points()? {
@@ -244,6 +254,9 @@ fn new_run(
     if let Some(s) = args.seed {
         plan.seed = s;
     }
+    if let Some(g) = args.geometry {
+        plan.geometry = g;
+    }
     plan.validate().map_err(|e| match e {
         Error::OutOfRange { name, value, range } => Error::OutOfRange {
             name: flag_of(&name),
@@ -316,7 +329,7 @@ fn plan_digest(plan: &ValidationPlan) -> u64 {
 /// Run `grancasimir validate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = &args.rebuild {
-        return rebuild(dir);
+        return rebuild(dir, args.geometry);
     }
     if let Some(sources) = &args.compare_geometry {
         return compare_geometry(sources, args.out.as_deref());

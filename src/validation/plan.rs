@@ -5,6 +5,7 @@ use super::run::{PointOutcome, RunFolder};
 use crate::error::{Error, Result};
 use crate::geometry::{Configuration, Intruder};
 use crate::md::{KickSchedule, MdSettings};
+use crate::theory::{GeometryRule, ModelOptions};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -71,6 +72,11 @@ pub struct ValidationPlan {
     /// or D (`triple_distances`, its plan's `distance`) completes the triple's additive sum. Their plans must
     /// have the same `alpha`, `box_side`, `radius`, `tau`, `kick_rate` and `schedule`.
     pub pair_references: Vec<String>,
+    /// Geometry rule of the theory's forces on every intruder (docs/theory.md section 6.5): `normal` (default),
+    /// `frames` or `axis`. Only the theory side of the report depends on it; the MD runs are the same. Left out
+    /// of a saved plan when `normal`, so that plans saved before the key existed keep their digest.
+    #[serde(skip_serializing_if = "is_normal")]
+    pub geometry: GeometryRule,
 }
 
 impl Default for ValidationPlan {
@@ -96,8 +102,13 @@ impl Default for ValidationPlan {
             kick_rate: 1.0,
             schedule: KickSchedule::PerDisk,
             pair_references: Vec::new(),
+            geometry: GeometryRule::Normal,
         }
     }
+}
+
+fn is_normal(rule: &GeometryRule) -> bool {
+    *rule == GeometryRule::Normal
 }
 
 /// A finished pair point of an earlier validation (plan key `pair_references`).
@@ -153,6 +164,14 @@ impl ValidationPlan {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })
+    }
+
+    /// The model switches of the theory side of the report: the defaults with the plan's geometry rule.
+    pub fn model_options(&self) -> ModelOptions {
+        ModelOptions {
+            geometry: self.geometry,
+            ..ModelOptions::default()
+        }
     }
 
     /// Check the plan's values.

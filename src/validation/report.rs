@@ -8,7 +8,7 @@ use crate::md::{KickSchedule, SeriesStatistics};
 use crate::plot::lines::{render, LegendPosition, Panel, Scale, Series};
 use crate::state_point::StatePoint;
 use crate::theory::casimir::{nonadditivity, pair_force_at, PressureTable};
-use crate::theory::{DrivenFluid, ModelOptions};
+use crate::theory::{DrivenFluid, GeometryRule, ModelOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -22,9 +22,9 @@ pub const SSW12_PHI_C: f64 = 0.57;
 /// Agreement threshold in standard errors.
 pub const AGREEMENT_SIGMAS: f64 = 2.0;
 
-/// The theory variants compared with the MD.
-pub fn variants() -> Vec<(&'static str, ModelOptions)> {
-    let full = ModelOptions::default();
+/// The theory variants compared with the MD, each `base` (the plan's model switches) with one change.
+pub fn variants(base: ModelOptions) -> Vec<(&'static str, ModelOptions)> {
+    let full = base;
     let small_k = ModelOptions {
         k_dependence: crate::theory::KDependence::SmallK,
         ..full
@@ -127,9 +127,12 @@ pub struct TripleComparison {
     pub intruders: Vec<IntruderAdditivity>,
     /// The MD pair runs those sums use, one per centre distance.
     pub pair_forces: Vec<PairForceUsed>,
-    /// Pairs of intruders that no line along x or y cuts both of (their projections on both axes are apart), so
-    /// that the theory's chord rule (docs/theory.md section 6.5) gives them no force on each other.
+    /// Under the `axis` geometry rule: pairs of intruders that no line along x or y cuts both of (their
+    /// projections on both axes are apart), so that the rule (docs/theory.md section 6.5) gives them no force on
+    /// each other. Empty under the rotation-covariant rules.
     pub theory_blind_pairs: Vec<[String; 2]>,
+    /// The geometry rule of the theory's forces.
+    pub geometry: GeometryRule,
 }
 
 /// The force on one intruder of a triple against the vector sum of its pair forces `F(d_ij) e_ij` (`e_ij` the
@@ -345,8 +348,10 @@ fn write_intruder_table(s: &mut String, t: &TripleComparison) {
     let _ = writeln!(
         s,
         "\n{} at phi = {}: the force on every intruder against the vector sum of its MD pair forces (T_0/r; theory: \
-         default model at T_s)\n",
-        t.label, t.phi
+         default model, `{}` geometry rule, at T_s)\n",
+        t.label,
+        t.phi,
+        t.geometry.name()
     );
     let _ = writeln!(
         s,
@@ -424,7 +429,7 @@ pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Optio
     let configuration = plan.pair()?;
     let t = point.temperature_ratio.mean;
     let mut theory = Vec::new();
-    for (name, options) in variants() {
+    for (name, options) in variants(plan.model_options()) {
         let at_t0 = pair_force_at(&configuration, point.phi, point.alpha, &options)?;
         let at_ts = at_t0 * t;
         let z = if md.standard_error > 0.0 {
@@ -602,7 +607,7 @@ fn compare_triple<'a>(
     .ok_or_else(|| Error::invalid("plan", format!("no triple named {}", triple.label)))?
     .configuration;
     let state = StatePoint::new(triple.phi, triple.alpha)?;
-    let fluid = DrivenFluid::new(&state, &ModelOptions::default())?;
+    let fluid = DrivenFluid::new(&state, &plan.model_options())?;
     let table = PressureTable::new(&fluid, configuration.box_side())?;
     let theories = (0..configuration.intruders().len())
         .map(|i| nonadditivity(&table, &configuration, i))
@@ -694,7 +699,12 @@ fn compare_triple<'a>(
         reading,
         intruders,
         pair_forces,
-        theory_blind_pairs: theory_blind_pairs(&configuration),
+        geometry: plan.geometry,
+        theory_blind_pairs: if plan.geometry == GeometryRule::Axis {
+            theory_blind_pairs(&configuration)
+        } else {
+            Vec::new()
+        },
     })
 }
 
@@ -754,7 +764,7 @@ pub fn build_report(
     let theory_phi_c = crate::theory::casimir::sign_change_packing_fraction(
         &plan.pair()?,
         plan.alpha,
-        &ModelOptions::default(),
+        &plan.model_options(),
         0.3,
         0.68,
         1e-5,
@@ -772,7 +782,7 @@ pub fn build_report(
 fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -> Result<()> {
     let configuration = plan.pair()?;
     let phis: Vec<f64> = (0..=58).map(|i| 0.10 + 0.01 * i as f64).collect();
-    let curves: Vec<(String, Vec<(f64, f64)>)> = variants()
+    let curves: Vec<(String, Vec<(f64, f64)>)> = variants(plan.model_options())
         .into_iter()
         .map(|(name, options)| {
             let curve = phis
@@ -1199,7 +1209,8 @@ pub fn markdown(
          tau = {} collisions per disk, {} replicas per point, {} kicks at {} per disk per Enskog collision time. \
          Forces in T_0/r, F_AB > 0 repulsion, errors are one standard error (block averaging); the theory is \
          multiplied by the measured T_s/T_0 before comparing (F is proportional to T). phi is the packing \
-         fraction of the free area (box minus intruders).\n",
+         fraction of the free area (box minus intruders). The theory's forces on several intruders follow the \
+         `{}` geometry rule (docs/theory.md section 6.5).\n",
         provenance.command,
         provenance.commit,
         provenance.date,
@@ -1214,7 +1225,8 @@ pub fn markdown(
             KickSchedule::PerDisk => "paired per-disk",
             KickSchedule::Global => "global",
         },
-        plan.kick_rate
+        plan.kick_rate,
+        plan.geometry.name()
     );
     // A plan of triples or structure runs only has no pair section (its triples may use reference pairs).
     if !report.pairs.is_empty() {

@@ -113,6 +113,33 @@ fn quick_validation_writes_a_report_with_verdicts() {
     );
     assert!(report.contains("## Pair force against phi"), "{report}");
     assert_eq!(rows(&out.join("forces.csv")), before);
+    assert!(
+        report.contains("follow the `normal` geometry rule"),
+        "{report}"
+    );
+    // The same MD under the paper's rule: the report names it, the theory columns change, the MD ones do not.
+    let o = run_cli(&[
+        "validate",
+        "--rebuild",
+        out.to_str().unwrap(),
+        "--geometry",
+        "axis",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("follow the `axis` geometry rule"),
+        "{report}"
+    );
+    let under_axis = rows(&out.join("forces.csv"));
+    let column = |rows: &[String], k: usize| -> Vec<String> {
+        rows.iter()
+            .map(|r| r.split(',').nth(k).unwrap_or_default().to_string())
+            .collect()
+    };
+    let md_f_ab = 4;
+    assert_eq!(column(&under_axis, md_f_ab), column(&before, md_f_ab));
+    assert_ne!(under_axis, before, "the theory columns follow the rule");
     // A folder that is not a run folder is refused, naming what is missing.
     let o = run_cli(&["validate", "--resume", out.join("points").to_str().unwrap()]);
     assert!(!o.status.success());
@@ -356,14 +383,20 @@ fn triples_take_the_pair_forces_from_reference_folders() {
         report.contains("| B | ") && report.contains("no pair run at distance 42.43"),
         "{report}"
     );
-    // B and D of the y triple are diagonal neighbours, which the theory's axis-aligned chords do not connect.
-    assert_eq!(
-        report
-            .matches("In the theory the intruders of B-D do not act")
-            .count(),
-        1,
-        "{report}"
-    );
+    // B and D of the y triple are diagonal neighbours, which the axis rule's chords do not connect (and the
+    // default, rotation-covariant rule does).
+    let blind = "In the theory the intruders of B-D do not act";
+    assert!(!report.contains(blind), "{report}");
+    let o = run_cli(&[
+        "validate",
+        "--rebuild",
+        out.to_str().unwrap(),
+        "--geometry",
+        "axis",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let under_axis = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert_eq!(under_axis.matches(blind).count(), 1, "{under_axis}");
     // Without the pair at C's distance the x triple is compared with F_AB alone.
     let o = validate(
         "triples-ab",
