@@ -22,22 +22,56 @@ pub const SSW12_PHI_C: f64 = 0.57;
 /// Agreement threshold in standard errors.
 pub const AGREEMENT_SIGMAS: f64 = 2.0;
 
-/// The theory variants compared with the MD, each `base` (the plan's model switches) with one change.
-pub fn variants(base: ModelOptions) -> Vec<(&'static str, ModelOptions)> {
-    let full = base;
-    let small_k = ModelOptions {
-        k_dependence: crate::theory::KDependence::SmallK,
-        ..full
+/// A theory variant compared with the MD: its label in reports, its key in CSV column names, its switches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variant {
+    /// Label in tables and legends.
+    pub label: &'static str,
+    /// Key in CSV column names (`theory_<key>_ts`).
+    pub key: &'static str,
+    /// The model switches.
+    pub options: ModelOptions,
+}
+
+/// The theory variants compared with the MD, each `base` (the plan's model switches) with one change; when the
+/// plan's geometry rule is not SSW12's `axis`, the full model under `axis` comes last, so the paper's own
+/// construction is always beside the MD.
+pub fn variants(base: ModelOptions) -> Vec<Variant> {
+    let variant = |label, key, options| Variant {
+        label,
+        key,
+        options,
     };
-    let kick = ModelOptions {
-        kick_temperature_noise: true,
-        ..full
-    };
-    vec![
-        ("full (default)", full),
-        ("small-k", small_k),
-        ("full + kick-T noise", kick),
-    ]
+    let mut list = vec![
+        variant("full (default)", "full", base),
+        variant(
+            "small-k",
+            "small_k",
+            ModelOptions {
+                k_dependence: crate::theory::KDependence::SmallK,
+                ..base
+            },
+        ),
+        variant(
+            "full + kick-T noise",
+            "kick_t",
+            ModelOptions {
+                kick_temperature_noise: true,
+                ..base
+            },
+        ),
+    ];
+    if base.geometry != GeometryRule::Axis {
+        list.push(variant(
+            "full, axis rule (SSW12)",
+            "axis",
+            ModelOptions {
+                geometry: GeometryRule::Axis,
+                ..base
+            },
+        ));
+    }
+    list
 }
 
 /// One theory value beside the MD.
@@ -45,6 +79,8 @@ pub fn variants(base: ModelOptions) -> Vec<(&'static str, ModelOptions)> {
 pub struct TheoryValue {
     /// Variant name.
     pub variant: String,
+    /// The variant's key in CSV column names.
+    pub key: String,
     /// Theory at `T_0` (T_0/r).
     pub at_t0: f64,
     /// Theory at the measured `T_s` (T_0/r).
@@ -429,8 +465,8 @@ pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Optio
     let configuration = plan.pair()?;
     let t = point.temperature_ratio.mean;
     let mut theory = Vec::new();
-    for (name, options) in variants(plan.model_options()) {
-        let at_t0 = pair_force_at(&configuration, point.phi, point.alpha, &options)?;
+    for v in variants(plan.model_options()) {
+        let at_t0 = pair_force_at(&configuration, point.phi, point.alpha, &v.options)?;
         let at_ts = at_t0 * t;
         let z = if md.standard_error > 0.0 {
             (md.mean - at_ts) / md.standard_error
@@ -438,7 +474,8 @@ pub fn compare_pair(plan: &ValidationPlan, point: &PointOutcome) -> Result<Optio
             f64::NAN
         };
         theory.push(TheoryValue {
-            variant: name.to_string(),
+            variant: v.label.to_string(),
+            key: v.key.to_string(),
             at_t0,
             at_ts,
             z,
@@ -784,16 +821,16 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
     let phis: Vec<f64> = (0..=58).map(|i| 0.10 + 0.01 * i as f64).collect();
     let curves: Vec<(String, Vec<(f64, f64)>)> = variants(plan.model_options())
         .into_iter()
-        .map(|(name, options)| {
+        .map(|v| {
             let curve = phis
                 .iter()
                 .filter_map(|&phi| {
-                    pair_force_at(&configuration, phi, plan.alpha, &options)
+                    pair_force_at(&configuration, phi, plan.alpha, &v.options)
                         .ok()
                         .map(|f| (phi, f))
                 })
                 .collect();
-            (format!("theory: {name}"), curve)
+            (format!("theory: {}", v.label), curve)
         })
         .collect();
     // MD in units of T_s/r (the theory curves are at T = 1), with 2-sigma bars.
@@ -946,7 +983,10 @@ pub fn write_report(
         "md_stderr",
         "md_sigma_x_a",
     ];
-    let names = ["full", "small_k", "kick_t"];
+    let names: Vec<&str> = variants(plan.model_options())
+        .iter()
+        .map(|v| v.key)
+        .collect();
     let theory_columns: Vec<String> = names
         .iter()
         .flat_map(|n| {
@@ -1233,13 +1273,29 @@ pub fn markdown(
         let _ = writeln!(s, "## Pair force against phi\n");
         let _ = writeln!(
             s,
-            "| phi | intervals | T_s/T_0 | omega/omega_E(T_s) | MD F_AB | MD sigma(F_x, A) | full | small-k | kick-T | verdict |"
+            "| phi | intervals | T_s/T_0 | omega/omega_E(T_s) | MD F_AB | MD sigma(F_x, A) | {} | verdict |",
+            report
+                .pairs
+                .first()
+                .map(|p| p
+                    .theory
+                    .iter()
+                    .map(|t| t.variant.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" | "))
+                .unwrap_or_default()
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        let columns = 7 + report.pairs.first().map_or(0, |p| p.theory.len());
+        let _ = writeln!(s, "|{}", "---|".repeat(columns));
         for p in &report.pairs {
+            let theory: Vec<String> = p
+                .theory
+                .iter()
+                .map(|t| format!("{:+.4} ({:+.1})", t.at_ts, t.z))
+                .collect();
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.4} | {:.4} | {:+.4} +- {:.4} | {:.3} | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {:+.4} ({:+.1}) | {} ({}) |",
+                "| {} | {} | {:.4} | {:.4} | {:+.4} +- {:.4} | {:.3} | {} | {} ({}) |",
                 p.phi,
                 p.intervals,
                 p.temperature_ratio,
@@ -1247,12 +1303,7 @@ pub fn markdown(
                 p.md.mean,
                 p.md.standard_error,
                 p.sigma_x_a,
-                p.theory[0].at_ts,
-                p.theory[0].z,
-                p.theory[1].at_ts,
-                p.theory[1].z,
-                p.theory[2].at_ts,
-                p.theory[2].z,
+                theory.join(" | "),
                 p.verdict,
                 p.stop
             );
