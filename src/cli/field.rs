@@ -112,9 +112,9 @@ pub struct Args {
     /// CSV prefix: PREFIX-grid.csv, PREFIX-equilibria.csv, PREFIX-trajectories.csv, PREFIX-points.csv.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Figure (.png or .svg).
-    #[arg(long)]
-    pub plot: Option<PathBuf>,
+    /// Figure files (.png or .svg; comma-separated to draw several, e.g. `f.png,f.svg`).
+    #[arg(long, value_delimiter = ',')]
+    pub plot: Vec<PathBuf>,
 }
 
 impl Default for Args {
@@ -139,7 +139,7 @@ impl Default for Args {
             points: None,
             ode_tolerance: 1e-6,
             out: None,
-            plot: None,
+            plot: Vec::new(),
         }
     }
 }
@@ -456,7 +456,7 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
         )?;
         files.push(path);
     }
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         draw(path, args, &resolved, &field, &map, &table, window)?;
         files.push(path.clone());
     }

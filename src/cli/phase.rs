@@ -216,9 +216,9 @@ pub struct Args {
     /// CSV prefix: writes PREFIX-grid.csv, PREFIX-interface.csv (and PREFIX-surface.csv with --surface).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Heatmap figure (.png or .svg).
-    #[arg(long)]
-    pub plot: Option<PathBuf>,
+    /// Heatmap figure files (.png or .svg; comma-separated to draw several, e.g. `f.png,f.svg`).
+    #[arg(long, value_delimiter = ',')]
+    pub plot: Vec<PathBuf>,
 }
 
 impl Default for Args {
@@ -242,7 +242,7 @@ impl Default for Args {
             colour_scale: ColourScale::Percentile,
             model: PhaseModelFlags::default(),
             out: None,
-            plot: None,
+            plot: Vec::new(),
         }
     }
 }
@@ -545,7 +545,7 @@ pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
             files.push(surface_path);
         }
     }
-    if let Some(path) = &args.plot {
+    for path in &args.plot {
         draw(path, args, &slice, &other_interfaces)?;
         files.push(path.clone());
     }

@@ -9,6 +9,7 @@ use crate::cli::force::write_csv;
 use crate::cli::{field, phase};
 use crate::io::csv_out::write_table;
 use crate::math::fixed_points::EquilibriumKind;
+use crate::plot::colour::MEASURED;
 use crate::plot::lines::{render, LegendPosition, Panel, Series};
 use crate::theory::casimir::{sign_change_packing_fraction, ChainPoint};
 use crate::theory::maps::curves::{
@@ -20,6 +21,7 @@ use crate::theory::maps::curves::{paper_options, test_point_forces};
 use crate::theory::maps::models::ReferencePairModel;
 use crate::theory::maps::phase::{InterfacePoint, Parameter, Plane};
 use crate::theory::{GeometryRule, KDependence, ModelOptions};
+use crate::validation::recorded::{best_pairs, recorded_triple, RecordedPair};
 use crate::Configuration;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -40,15 +42,39 @@ pub struct Args {
     /// Coarse sweeps and grids (a few seconds; for tests and a first look).
     #[arg(long)]
     pub quick: bool,
+    /// Figure formats, comma-separated [default: png,svg]. PDF is not offered (docs/figures.md says why).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub format: Vec<FigureFormat>,
+}
+
+/// A figure file format of `reproduce`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FigureFormat {
+    /// Raster PNG.
+    Png,
+    /// Vector SVG.
+    Svg,
+}
+
+impl FigureFormat {
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            FigureFormat::Png => "png",
+            FigureFormat::Svg => "svg",
+        }
+    }
 }
 
 /// Where the outputs go.
 #[derive(Debug, Clone)]
 pub struct Layout {
-    /// Folder of the PNG figures.
+    /// Folder of the figures.
     pub figures: PathBuf,
     /// Folder of the CSV files and summary.md.
     pub data: PathBuf,
+    /// Figure formats (each figure is drawn once per format).
+    pub formats: Vec<FigureFormat>,
 }
 
 impl Layout {
@@ -61,11 +87,23 @@ impl Layout {
     /// The layout for the arguments: `--out DIR`, `--in-repository` (the committed figures/ and
     /// data/reproduce/), or the default of [`Layout::new`].
     pub fn of(args: &Args) -> Self {
-        if args.in_repository {
+        let mut layout = if args.in_repository {
             Self::new_default(None)
         } else {
             Self::new(args.out.as_deref())
+        };
+        if !args.format.is_empty() {
+            layout.formats = args.format.clone();
         }
+        layout
+    }
+
+    /// The files of figure `stem`, one per format, in the figures folder.
+    pub fn figure_files(&self, stem: &str) -> Vec<PathBuf> {
+        self.formats
+            .iter()
+            .map(|f| self.figures.join(format!("{stem}.{}", f.extension())))
+            .collect()
     }
 
     fn new_default(out: Option<&Path>) -> Self {
@@ -73,10 +111,12 @@ impl Layout {
             Some(dir) => Layout {
                 figures: dir.join("figures"),
                 data: dir.join("data"),
+                formats: vec![FigureFormat::Png, FigureFormat::Svg],
             },
             None => Layout {
                 figures: PathBuf::from("figures"),
                 data: PathBuf::from("data").join("reproduce"),
+                formats: vec![FigureFormat::Png, FigureFormat::Svg],
             },
         }
     }
@@ -160,6 +200,24 @@ pub struct ReproduceOutput {
     pub files: Vec<PathBuf>,
     /// Parts not produced, with the reason.
     pub missing: Vec<String>,
+    /// The line figures as drawn (file stem and panels), for checks of their legends and error bars.
+    pub line_figures: Vec<(String, Vec<Panel>)>,
+}
+
+/// Draw the line figure `stem` in every format of `layout` and record it in `out`.
+fn draw_lines(
+    layout: &Layout,
+    out: &mut ReproduceOutput,
+    stem: &str,
+    panels: Vec<Panel>,
+    size: (u32, u32),
+) -> anyhow::Result<()> {
+    for path in layout.figure_files(stem) {
+        render(&path, &panels, size)?;
+        out.files.push(path);
+    }
+    out.line_figures.push((stem.to_string(), panels));
+    Ok(())
 }
 
 /// Progress on a terminal only (stderr), silent otherwise.
@@ -252,6 +310,91 @@ fn header(lines: &[&str]) -> Vec<String> {
     h
 }
 
+/// The `validate` folders whose finished pair points are drawn beside the theory (Figs. 1b and 2a), read from
+/// the folder `reproduce` runs in; a missing one leaves its points out, with a note in the summary.
+pub const MD_PAIR_RUNS: [&str; 5] = [
+    "data/validation/long-pair-0.24",
+    "data/validation/long-pair-0.66",
+    "data/validation/long-pair-0.24-d42",
+    "data/validation/long-pair-0.24-d70",
+    "data/validation/quick",
+];
+
+/// The `validate` folder of the long triple runs drawn on Fig. 3a-b.
+pub const MD_TRIPLE_RUN: &str = "data/validation/long-triples-0.24";
+
+fn note_missing(out: &mut ReproduceOutput, figure: &str, missing: &[String]) {
+    for m in missing {
+        out.missing.push(format!(
+            "{figure}: the MD points of {m} (no such run here; run the validate plan that made it)"
+        ));
+    }
+}
+
+/// MD pair forces as measured points `(x, F T_0/T_s)` in units of 0.01 T_0/r with 1-sigma bars.
+fn md_series(label: &str, points: impl Iterator<Item = (f64, (f64, f64))>, color: usize) -> Series {
+    let (xy, errors): (Vec<(f64, f64)>, Vec<f64>) = points
+        .map(|(x, (f, e))| ((x, CENTI * f), CENTI * e))
+        .unzip();
+    Series::measured(label, xy, errors, color)
+}
+
+/// The y extent of a panel's lines and marker centres (not of the error bars), padded by 6 %.
+fn panel_extent(panel: &Panel) -> (f64, f64) {
+    let (lo, hi) = panel
+        .series
+        .iter()
+        .flat_map(|s| s.segments.iter().flatten())
+        .map(|p| p.1)
+        .filter(|y| y.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(y), b.max(y))
+        });
+    let pad = 0.06 * (hi - lo).max(1e-12);
+    (lo - pad, hi + pad)
+}
+
+/// The recorded MD pair points as a CSV table.
+fn write_md_pairs(path: &Path, what: &str, md: &[RecordedPair]) -> anyhow::Result<()> {
+    let rows: Vec<Vec<String>> = md
+        .iter()
+        .map(|p| {
+            let (f, e) = p.per_temperature();
+            vec![
+                p.phi.to_string(),
+                p.distance.to_string(),
+                p.force.0.to_string(),
+                p.force.1.to_string(),
+                p.temperature_ratio.to_string(),
+                f.to_string(),
+                e.to_string(),
+                p.intervals.to_string(),
+                p.source.clone(),
+            ]
+        })
+        .collect();
+    write_csv(
+        path,
+        &header(&[
+            what,
+            "f_md, f_md_error: measured F_AB (T_0/r, one standard error, block averaging); f_per_t, f_per_t_error: F_AB T_0/T_s, beside the theory at T = T_0",
+        ]),
+        &[
+            "phi",
+            "d",
+            "f_md",
+            "f_md_error",
+            "t_s_over_t_0",
+            "f_per_t",
+            "f_per_t_error",
+            "intervals",
+            "source",
+        ],
+        &rows,
+    )?;
+    Ok(())
+}
+
 fn zero_line(x0: f64, x1: f64) -> Series {
     Series::new("", vec![(x0, 0.0), (x1, 0.0)], 6)
 }
@@ -305,9 +448,40 @@ fn figure_1b(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
         let s = Series::new(c.label.clone(), scaled(&c.points, CENTI), i);
         panel = panel.with_series(if c.variant { s.dashed() } else { s });
     }
-    let png = layout.figures.join("fig1b-force-vs-phi.png");
-    render(&png, &[panel], (1100, 700))?;
-    out.files.push(png);
+    // Our MD of the reference pair: the long runs and the quick sweep.
+    let (md, missing) = best_pairs(&MD_PAIR_RUNS, |p| {
+        (p.distance - 30.0).abs() < 1e-9
+            && (p.alpha - 0.8).abs() < 1e-12
+            && p.box_side == 200.0
+            && p.radius == 10.0
+    })?;
+    note_missing(out, "Fig. 1b", &missing);
+    let md_csv = layout.data.join("fig1b-md.csv");
+    write_md_pairs(
+        &md_csv,
+        "SSW12 Fig. 1b, our MD: the reference pair (L = 200, R = 10, D_AB = 30, alpha = 0.8), finished points of the validate folders named in `source`",
+        &md,
+    )?;
+    out.files.push(md_csv);
+    let quick = |p: &&RecordedPair| p.source.ends_with("/quick");
+    for (k, (label, pick)) in [("MD, long runs", false), ("MD, quick sweep", true)]
+        .into_iter()
+        .enumerate()
+    {
+        let chosen: Vec<&RecordedPair> = md.iter().filter(|p| quick(p) == pick).collect();
+        if chosen.is_empty() {
+            continue;
+        }
+        panel = panel.with_series(md_series(
+            &format!("{label}, F T_0/T_s +- 1 sigma"),
+            chosen.iter().map(|p| (p.phi, p.per_temperature())),
+            MEASURED[k],
+        ));
+    }
+    // The frame holds the curves and the MD means (error bars beyond it are clipped).
+    let (lo, hi) = panel_extent(&panel);
+    panel = panel.with_y_range(lo, hi);
+    draw_lines(layout, out, "fig1b-force-vs-phi", vec![panel], (1100, 700))?;
 
     let reference = &curves[0].points;
     let f = |phi| value_at(reference, phi).unwrap_or(f64::NAN);
@@ -428,15 +602,36 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
     let (phi, alpha) = (0.24, 0.8);
     let distances = linear_points(25.0, 100.0, res.distances);
     let by_distance = force_against_distance(&model, phi, alpha, &distances)?;
+    let normal_model = ReferencePairModel::reference(ModelOptions::default());
+    let by_distance_normal = force_against_distance(&normal_model, phi, alpha, &distances)?;
     let temperatures = linear_points(0.25, 2.0, res.temperatures.max(2));
     let by_temperature = force_against_temperature(&model, phi, alpha, 30.0, &temperatures)?;
     let fit = force_against_box_side(&model, phi, alpha, 30.0, res.box_sides)?;
 
     let base = header(&["SSW12 Fig. 2: reference pair (R = 10, alpha = 0.8) at phi = 0.24"]);
     let mut h = base.clone();
-    h.push("Fig. 2a: L = 200, D_AB varied".into());
+    h.push("Fig. 2a: L = 200, D_AB varied; f under the axis rule (SSW12's construction), f_normal under the default normal rule (T_0/r)".into());
     let csv_a = layout.data.join("fig2a-force-vs-distance.csv");
-    write_table(Some(&csv_a), &h, &["d", "f"], &pairs_rows(&by_distance))?;
+    let rows_a: Vec<Vec<f64>> = by_distance
+        .iter()
+        .zip(&by_distance_normal)
+        .map(|(a, n)| vec![a.0, a.1, n.1])
+        .collect();
+    write_table(Some(&csv_a), &h, &["d", "f", "f_normal"], &rows_a)?;
+    let (md, missing) = best_pairs(&MD_PAIR_RUNS, |p| {
+        (p.phi - phi).abs() < 1e-9
+            && (p.alpha - alpha).abs() < 1e-12
+            && p.box_side == 200.0
+            && p.radius == 10.0
+    })?;
+    note_missing(out, "Fig. 2a", &missing);
+    let md_csv = layout.data.join("fig2a-md.csv");
+    write_md_pairs(
+        &md_csv,
+        "SSW12 Fig. 2a, our MD: pairs at phi = 0.24 (L = 200, R = 10, alpha = 0.8) along x, finished points of the validate folders named in `source`",
+        &md,
+    )?;
+    out.files.push(md_csv);
     let mut h = base.clone();
     h.push("Fig. 2b: L = 200, D_AB = 30, T_0 varied (units of the reference T_0); f_linear = F(T_0 = 1) T_0".into());
     let f1 = force_against_temperature(&model, phi, alpha, 30.0, &[1.0])?[0].1;
@@ -473,9 +668,22 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
         )
         .with_series(zero_line(25.0, 100.0))
         .with_series(Series::new(
-            "Eq. (2), full model",
+            "Eq. (2), axis rule (SSW12)",
             scaled(&by_distance, CENTI),
             0,
+        ))
+        .with_series(
+            Series::new(
+                "normal rule (default)",
+                scaled(&by_distance_normal, CENTI),
+                1,
+            )
+            .dashed(),
+        )
+        .with_series(md_series(
+            "MD, F T_0/T_s +- 1 sigma",
+            md.iter().map(|p| (p.distance, p.per_temperature())),
+            MEASURED[0],
         )),
         Panel::new(
             "(b) F_AB against T_0 (D_AB = 30 r)",
@@ -513,15 +721,22 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
             "F_AB - h(L) / (1e-4 T_0/r)",
         )
         .with_series(zero_line(l_min, l_max))
-        .with_series(Series::new(
-            "F - h",
-            rows_c.iter().map(|r| (r[0], 1e4 * r[3])).collect(),
-            2,
-        )),
+        .with_series(
+            Series::new(
+                "F - h",
+                rows_c.iter().map(|r| (r[0], 1e4 * r[3])).collect(),
+                2,
+            )
+            .with_point_markers(),
+        ),
     ];
-    let png = layout.figures.join("fig2-control-parameters.png");
-    render(&png, &panels, (1800, 520))?;
-    out.files.push(png);
+    draw_lines(
+        layout,
+        out,
+        "fig2-control-parameters",
+        panels.to_vec(),
+        (1800, 520),
+    )?;
 
     let monotonic = by_distance
         .windows(2)
@@ -553,21 +768,38 @@ fn figure_2(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
     ));
     out.summary.push(row(
         "Fig. 2c: F = a ln L + b (phi = 0.24)",
-        "good fit, a and b not given",
-        format!(
-            "a = {:.4}, b = {:+.4} T_0/r, rms residual {:.1e} over L = {l_min}..{l_max}",
-            fit.slope, fit.intercept, fit.rms_residual
-        ),
+        "good fit, a and b not given; the inset shows no systematic dependence",
+        {
+            let residuals: Vec<f64> = rows_c.iter().map(|r| r[3]).collect();
+            let changes = residuals
+                .windows(2)
+                .filter(|w| (w[0] > 0.0) != (w[1] > 0.0))
+                .count();
+            let (lo, hi) = residuals
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| {
+                    (a.min(r), b.max(r))
+                });
+            format!(
+                "a = {:.4}, b = {:+.4} T_0/r, rms residual {:.1e} over L = {l_min}..{l_max}; the residual runs from \
+                 {lo:+.1e} to {hi:+.1e} and changes sign {changes} times over {} box sides: {}",
+                fit.slope,
+                fit.intercept,
+                fit.rms_residual,
+                residuals.len(),
+                if changes <= 2 && residuals.len() >= 5 {
+                    "a smooth, systematic deviation from a ln L + b (not scatter), small against F"
+                } else {
+                    "no systematic trend"
+                }
+            )
+        },
     ));
     Ok(())
 }
 
 fn scaled(points: &[(f64, f64)], factor: f64) -> Vec<(f64, f64)> {
     points.iter().map(|&(x, y)| (x, factor * y)).collect()
-}
-
-fn pairs_rows(points: &[(f64, f64)]) -> Vec<Vec<f64>> {
-    points.iter().map(|&(x, y)| vec![x, y]).collect()
 }
 
 // ------------------------------------------------------------------------------------------------- Fig. 3
@@ -657,27 +889,100 @@ fn figure_3(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
             vec![(0.0, 0.0), (CENTI * f[0], CENTI * f[1])],
             color,
         )
+        .arrow()
     };
     let panel_a = Panel::new(
         "(a) triple-y: force vectors on A",
         "f_x on A / (0.01 T_0/r)",
         "f_y on A / (0.01 T_0/r)",
     )
-    .with_legend(LegendPosition::LowerRight)
+    .with_legend(LegendPosition::UpperRight)
     .with_series(arrow("F_AB (B alone)", y.pairs[0].force, 0))
     .with_series(arrow("F_AD (D alone)", y.pairs[1].force, 1))
     .with_series(arrow("F_A,BD (triple)", y.full, 6))
     .with_series(arrow("F_AB + F_AD", y.pair_sum, 2).dashed());
+    // Our MD: the force on A in the long triple run and the vector sum of the long pair runs, as vectors with
+    // 1-sigma bars at the tips (F T_0/T_s).
+    let md_y = recorded_triple(Path::new(MD_TRIPLE_RUN), "triple-y-0.24")?;
+    let md_x = recorded_triple(Path::new(MD_TRIPLE_RUN), "triple-x-0.24")?;
+    if md_y.is_empty() || md_x.is_empty() {
+        note_missing(out, "Fig. 3a-b", &[MD_TRIPLE_RUN.to_string()]);
+    }
+    let (md_pairs, missing_pairs) = best_pairs(&MD_PAIR_RUNS, |p| {
+        (p.phi - 0.24).abs() < 1e-9 && (p.alpha - 0.8).abs() < 1e-12 && p.box_side == 200.0
+    })?;
+    note_missing(out, "Fig. 3a-b", &missing_pairs);
+    let pair_at = |d: f64| {
+        md_pairs
+            .iter()
+            .find(|p| (p.distance - d).abs() < 1e-6)
+            .map(RecordedPair::per_temperature)
+    };
+    fn on_a(
+        points: &[crate::validation::geometry::ForcePoint],
+    ) -> Option<([f64; 2], [f64; 2], &crate::validation::geometry::ForcePoint)> {
+        points.iter().find(|p| p.name() == "A").map(|p| {
+            let t = p.temperature_ratio;
+            (
+                [p.force[0] / t, p.force[1] / t],
+                [p.error[0] / t, p.error[1] / t],
+                p,
+            )
+        })
+    }
+    let mut md_rows: Vec<Vec<String>> = Vec::new();
+    let mut md_vector =
+        |panel: Panel, label: &str, f: [f64; 2], e: [f64; 2], color: usize, source: &str| {
+            md_rows.push(vec![
+                label.to_string(),
+                f[0].to_string(),
+                f[1].to_string(),
+                e[0].to_string(),
+                e[1].to_string(),
+                source.to_string(),
+            ]);
+            panel
+                .with_series(arrow("", f, color))
+                .with_series(Series::measured_xy(
+                    label,
+                    vec![(CENTI * f[0], CENTI * f[1])],
+                    vec![[CENTI * e[0], CENTI * e[1]]],
+                    color,
+                ))
+        };
+    let mut panel_a = panel_a;
+    if let Some((f, e, p)) = on_a(&md_y) {
+        panel_a = md_vector(
+            panel_a,
+            "MD F_A,BD +- 1 sigma",
+            f,
+            e,
+            MEASURED[0],
+            &p.source,
+        );
+    }
+    if let Some((f, e)) = pair_at(30.0) {
+        // B at +x and D at +y of A, both at 30: the pair sum on A is (-F_AB, -F_AD).
+        panel_a = md_vector(
+            panel_a,
+            "MD F_AB + F_AD",
+            [-f, -f],
+            [e, e],
+            MEASURED[1],
+            MD_PAIR_RUNS[0],
+        );
+    }
     // Round axis limits (half units) with a margin, so that the zero tick is exact and the legend has room.
-    let extent = [y.full, y.pair_sum, y.pairs[0].force, y.pairs[1].force]
+    let extent = panel_a
+        .series
         .iter()
-        .flat_map(|f| [CENTI * f[0], CENTI * f[1]])
+        .flat_map(|s| s.segments.iter().flatten())
+        .flat_map(|p| [p.0, p.1])
         .fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     let limits = (
         (2.0 * extent.0).floor() / 2.0 - 0.5,
-        (2.0 * extent.1).ceil() / 2.0 + 1.5,
+        (2.0 * extent.1).ceil() / 2.0 + 2.5,
     );
-    let mut panel_a = panel_a;
     panel_a.x_range = Some(limits);
     panel_a.y_range = Some(limits);
     // (b) repulsion along AB: -f_x on A.
@@ -693,19 +998,63 @@ fn figure_3(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
     .with_series(Series::new("F_A,BC (triple)", neg(1), 6))
     .with_series(Series::new("F_AB (B alone)", neg(5), 0).dashed())
     .with_series(Series::new("F_AB + F_AC", neg(3), 2).dashed());
+    let mut panel_b = panel_b;
+    if let Some((f, e, p)) = on_a(&md_x) {
+        // C on the far side of A: its distance from A.
+        let c = p.configuration.intruders().iter().find(|i| i.name == "C");
+        let a = &p.configuration.intruders()[p.index];
+        if let Some(c) = c {
+            let d = (c.center[0] - a.center[0]).hypot(c.center[1] - a.center[1]);
+            md_rows.push(vec![
+                format!("MD F_A,BC at D_AC = {d}"),
+                f[0].to_string(),
+                f[1].to_string(),
+                e[0].to_string(),
+                e[1].to_string(),
+                p.source.clone(),
+            ]);
+            panel_b = panel_b.with_series(md_series(
+                "MD F_A,BC +- 1 sigma",
+                std::iter::once((d, (-f[0], e[0]))),
+                MEASURED[0],
+            ));
+            if let (Some(ab), Some(ac)) = (pair_at(30.0), pair_at(d)) {
+                panel_b = panel_b.with_series(md_series(
+                    "MD F_AB - F_AC",
+                    std::iter::once((d, (ab.0 - ac.0, ab.1.hypot(ac.1)))),
+                    MEASURED[1],
+                ));
+            }
+        }
+    }
+    let md_csv = layout.data.join("fig3ab-md.csv");
+    write_csv(
+        &md_csv,
+        &header(&[
+            "SSW12 Fig. 3a-b, our MD at phi = 0.24: the force on A (F T_0/T_s, T_0/r) with one standard error per component",
+        ]),
+        &["term", "f_x", "f_y", "f_x_error", "f_y_error", "source"],
+        &md_rows,
+    )?;
+    out.files.push(md_csv);
     let panel_c = Panel::new(
         "(c) nonadditivity e against D_AC",
         "D_AC / r",
         "e = |F_AB + F_AC - F_A,BC| / |F_AB|",
     )
+    .with_legend(LegendPosition::UpperLeft)
     .with_series(Series::new(
         "e",
         sweep_rows.iter().map(|r| (r[0], r[6])).collect(),
         3,
     ));
-    let png = layout.figures.join("fig3-triples.png");
-    render(&png, &[panel_a, panel_b, panel_c], (1650, 520))?;
-    out.files.push(png);
+    draw_lines(
+        layout,
+        out,
+        "fig3-triples",
+        vec![panel_a, panel_b, panel_c],
+        (1650, 520),
+    )?;
 
     let mismatch = (y.full[0] - y.pair_sum[0]).hypot(y.full[1] - y.pair_sum[1])
         / y.pair_sum[0].hypot(y.pair_sum[1]);
@@ -796,7 +1145,7 @@ fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
                 "-f_x on end intruder A / (0.01 T_0/r)",
             )
             .with_legend(LegendPosition::UpperLeft)
-            .with_series(Series::new("Eq. (2), full chain", full, 0))
+            .with_series(Series::new("Eq. (2), full chain", full, 0).with_point_markers())
             .with_series(Series::new("pairwise sum", sum, 1).dashed()),
         );
     }
@@ -811,9 +1160,7 @@ fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
         &rows,
     )?;
     out.files.push(csv);
-    let png = layout.figures.join("fig4e-chain.png");
-    render(&png, &panels, (1300, 520))?;
-    out.files.push(png);
+    draw_lines(layout, out, "fig4e-chain", panels.to_vec(), (1300, 520))?;
     out.summary.push(row(
         "Fig. 4e: chain force against n, deviation from the pairwise sum grows with n",
         "deviation grows with n",
@@ -844,7 +1191,7 @@ fn phase_args(
         }),
         others: Some(others),
         out: Some(layout.data.join(name)),
-        plot: Some(layout.figures.join(format!("{name}.png"))),
+        plot: layout.figure_files(name),
         model: phase::PhaseModelFlags {
             geometry: Some(GeometryRule::Axis),
             ..Default::default()
@@ -912,14 +1259,25 @@ fn figure_4_phase(
             .map(|p| (p.y, p.x))
             .collect();
         curve.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if !curve.is_empty() {
-            panel = panel.with_series(Series::new(format!("alpha = {alpha}"), curve, i));
+        // A curve of one node (the interface only just enters the slice) is drawn as a marker.
+        match curve.len() {
+            0 => {}
+            1 => {
+                panel = panel.with_series(
+                    Series::new(format!("alpha = {alpha} (one node)"), curve, i).markers(),
+                )
+            }
+            _ => panel = panel.with_series(Series::new(format!("alpha = {alpha}"), curve, i)),
         }
     }
     if !panel.series.is_empty() {
-        let png = layout.figures.join("fig4a-interface-surface.png");
-        render(&png, &[panel], (1000, 650))?;
-        out.files.push(png);
+        draw_lines(
+            layout,
+            out,
+            "fig4a-interface-surface",
+            vec![panel],
+            (1000, 650),
+        )?;
     } else {
         out.missing
             .push("Fig. 4a: the interface surface has no points on this grid".into());
@@ -1013,7 +1371,7 @@ fn figure_5(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> any
                     ny: nodes,
                 }),
                 out: Some(layout.data.join(&name)),
-                plot: Some(layout.figures.join(format!("{name}.png"))),
+                plot: layout.figure_files(&name),
                 ..Default::default()
             };
             args.flags.phi = Some(phi);

@@ -66,8 +66,9 @@ pub fn sequential(t: f64) -> RGBColor {
     )
 }
 
-/// A colour-blind-friendly palette (Okabe-Ito), indexed by `plot::lines::Series::color`.
-pub const PALETTE: [RGBColor; 8] = [
+/// A colour-blind-friendly palette (Okabe-Ito) and four darker colours for figures with many series (the
+/// measured points use [`MEASURED`]), indexed by `plot::lines::Series::color`.
+pub const PALETTE: [RGBColor; 12] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -76,7 +77,15 @@ pub const PALETTE: [RGBColor; 8] = [
     RGBColor(230, 159, 0),
     RGBColor(0, 0, 0),
     RGBColor(240, 228, 66),
+    RGBColor(120, 120, 120),
+    RGBColor(165, 0, 38),
+    RGBColor(106, 61, 154),
+    RGBColor(140, 81, 10),
 ];
+
+/// Palette indices of measured (MD) points: crimson, purple, brown, never a theory curve's colour in the
+/// reproduce figures.
+pub const MEASURED: [usize; 3] = [9, 10, 11];
 
 /// Colours for overlays on maps: black first (the main curve), then [`PALETTE`] without its black and yellow.
 pub fn series(index: usize) -> RGBColor {

@@ -81,9 +81,9 @@ fn edges(nodes: &[f64]) -> Vec<f64> {
 }
 
 /// Draw overlays (solid or dashed, NaN-separated pieces) on a chart, with legend entries.
-pub(crate) fn draw_overlays<DB: DrawingBackend>(
+pub(crate) fn draw_overlays<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<
-        '_,
+        'a,
         DB,
         Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
     >,
@@ -108,8 +108,17 @@ where
             };
             if !labelled && !o.label.is_empty() {
                 let colour = o.colour;
-                anno.label(o.label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                // The legend draws a dashed overlay dashed, as it is drawn.
+                let pieces: [Vec<(i32, i32)>; 2] = if o.dashed {
+                    [vec![(0, 0), (7, 0)], vec![(12, 0), (19, 0)]]
+                } else {
+                    [vec![(0, 0), (20, 0)], vec![]]
+                };
+                anno.label(super::typeset(&o.label)).legend(move |(x, y)| {
+                    let [a, b] = pieces.clone();
+                    EmptyElement::at((x, y))
+                        + PathElement::new(a, colour.stroke_width(2))
+                        + PathElement::new(b, colour.stroke_width(2))
                 });
                 labelled = true;
                 any_label = true;
@@ -180,7 +189,7 @@ where
     cb.configure_mesh()
         .disable_x_axis()
         .disable_mesh()
-        .y_desc(label)
+        .y_desc(super::typeset(label))
         .y_labels(labels)
         .y_label_formatter(format)
         .label_style(("sans-serif", 13))
@@ -213,7 +222,7 @@ where
         .limit
         .unwrap_or_else(|| symmetric_limit(fig.values, 0.98));
     let mut chart = ChartBuilder::on(&main)
-        .caption(&fig.title, ("sans-serif", 22))
+        .caption(super::typeset(&fig.title), ("sans-serif", 22))
         .margin(12)
         .x_label_area_size(50)
         .y_label_area_size(70)
@@ -221,8 +230,10 @@ where
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(&fig.x_label)
-        .y_desc(&fig.y_label)
+        .x_desc(super::typeset(&fig.x_label))
+        .y_desc(super::typeset(&fig.y_label))
+        .x_label_formatter(&super::lines::tick_label)
+        .y_label_formatter(&super::lines::tick_label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .draw()?;

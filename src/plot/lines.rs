@@ -38,6 +38,37 @@ pub struct Series {
     pub dashed: bool,
     /// Draw each point as a filled circle instead of joining the points (for measured values).
     pub markers: bool,
+    /// Error half-widths `[in x, in y]`, one per point of each segment (measured values; drawn as bars with
+    /// caps; a zero half-width draws no bar).
+    pub errors: Option<Vec<Vec<[f64; 2]>>>,
+    /// Draw each segment as an arrow from its first to its last point (force vectors).
+    pub arrow: bool,
+    /// A line with a marker at each point (sparse series, e.g. over integers).
+    pub dotted_line: bool,
+}
+
+/// How a series is drawn, and so how its legend entry must look.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    /// A solid line.
+    Solid,
+    /// A solid line with a marker at each point.
+    SolidWithMarkers,
+    /// A dashed line.
+    Dashed,
+    /// Markers without error bars.
+    Markers,
+    /// Markers with error bars.
+    MarkersWithErrors,
+}
+
+/// One legend entry: the label and how the series is drawn.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LegendEntry {
+    /// The label.
+    pub label: String,
+    /// The stroke the legend shows (that of the series).
+    pub stroke: Stroke,
 }
 
 impl Series {
@@ -49,6 +80,9 @@ impl Series {
             color,
             dashed: false,
             markers: false,
+            errors: None,
+            arrow: false,
+            dotted_line: false,
         }
     }
 
@@ -64,6 +98,54 @@ impl Series {
         self
     }
 
+    /// Measured points with error half-widths `errors` in y (one per point): markers with capped error bars.
+    pub fn measured(
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        errors: Vec<f64>,
+        color: usize,
+    ) -> Self {
+        let mut s = Series::new(label, points, color).markers();
+        s.errors = Some(vec![errors.into_iter().map(|e| [0.0, e]).collect()]);
+        s
+    }
+
+    /// Measured points with error half-widths `[in x, in y]` (one per point): markers with capped error bars in
+    /// both directions (a measured vector's tip).
+    pub fn measured_xy(
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        errors: Vec<[f64; 2]>,
+        color: usize,
+    ) -> Self {
+        let mut s = Series::new(label, points, color).markers();
+        s.errors = Some(vec![errors]);
+        s
+    }
+
+    /// Draw each segment as an arrow (a force vector from its first to its last point).
+    pub fn arrow(mut self) -> Self {
+        self.arrow = true;
+        self
+    }
+
+    /// A line with a marker at each point (for sparse series).
+    pub fn with_point_markers(mut self) -> Self {
+        self.dotted_line = true;
+        self
+    }
+
+    /// How the series is drawn.
+    pub fn stroke(&self) -> Stroke {
+        match (self.markers, self.errors.is_some(), self.dashed) {
+            (true, true, _) => Stroke::MarkersWithErrors,
+            (true, false, _) => Stroke::Markers,
+            (false, _, true) => Stroke::Dashed,
+            (false, _, false) if self.dotted_line => Stroke::SolidWithMarkers,
+            (false, _, false) => Stroke::Solid,
+        }
+    }
+
     /// A series from several polylines.
     pub fn from_segments(
         label: impl Into<String>,
@@ -76,9 +158,15 @@ impl Series {
             color,
             dashed: false,
             markers: false,
+            errors: None,
+            arrow: false,
+            dotted_line: false,
         }
     }
 }
+
+/// A point as drawn, `(x, y)`, with its error half-widths `[in x, in y]` if the series has errors.
+type PlottablePoint = ((f64, f64), Option<[f64; 2]>);
 
 /// Several disjoint polylines of `(x, y)` points.
 pub type Polylines = Vec<Vec<(f64, f64)>>;
@@ -180,21 +268,98 @@ impl Panel {
         self
     }
 
+    /// The legend of the panel: one entry per labelled series that has a plottable point, drawn as the series
+    /// is. The renderer draws exactly these entries.
+    pub fn legend_entries(&self) -> Vec<LegendEntry> {
+        self.series
+            .iter()
+            .filter(|s| !s.label.is_empty() && self.visible(s))
+            .map(|s| LegendEntry {
+                label: s.label.clone(),
+                stroke: s.stroke(),
+            })
+            .collect()
+    }
+
+    /// Whether `series` draws anything: a plottable marker, or a line piece of at least two plottable points.
+    pub fn visible(&self, series: &Series) -> bool {
+        let segments = self.plottable(series);
+        if series.markers {
+            !segments.is_empty()
+        } else {
+            segments.iter().any(|s| s.len() >= 2)
+        }
+    }
+
+    /// The plottable points of each segment of `series` (finite, positive on a log axis, inside the fixed
+    /// ranges), each with its error half-width if the series has errors.
+    fn plottable(&self, series: &Series) -> Vec<Vec<PlottablePoint>> {
+        let inside = |v: f64, range: Option<(f64, f64)>| {
+            range.is_none_or(|(lo, hi)| v >= lo.min(hi) && v <= hi.max(lo))
+        };
+        series
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(k, segment)| {
+                segment
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &(x, y))| {
+                        self.usable(self.x_scale, x)
+                            && self.usable(self.y_scale, y)
+                            && (!series.markers
+                                || (inside(x, self.x_range) && inside(y, self.y_range)))
+                    })
+                    .map(|(i, &p)| {
+                        let e = series
+                            .errors
+                            .as_ref()
+                            .and_then(|e| e.get(k))
+                            .and_then(|e| e.get(i))
+                            .copied();
+                        (p, e)
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .filter(|seg| !seg.is_empty())
+            .collect()
+    }
+
     fn usable(&self, scale: Scale, v: f64) -> bool {
         let _ = self;
         v.is_finite() && (scale == Scale::Linear || v > 0.0)
     }
 
-    fn data_range(&self, pick: impl Fn(&(f64, f64)) -> f64, scale: Scale) -> Option<(f64, f64)> {
+    /// The range of the plottable values `pick` takes from the points, with the error bars if `errors` (the y
+    /// range).
+    fn data_range(
+        &self,
+        pick: impl Fn(&(f64, f64)) -> f64,
+        scale: Scale,
+        errors: bool,
+    ) -> Option<(f64, f64)> {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         for s in &self.series {
-            for seg in &s.segments {
-                for p in seg {
+            for (k, seg) in s.segments.iter().enumerate() {
+                for (i, p) in seg.iter().enumerate() {
                     let v = pick(p);
                     if self.usable(scale, v) {
                         lo = lo.min(v);
                         hi = hi.max(v);
+                    }
+                    let e = s
+                        .errors
+                        .as_ref()
+                        .and_then(|e| e.get(k)?.get(i).map(|e| e[1]));
+                    if let Some(e) = e.filter(|e| errors && e.is_finite()) {
+                        for end in [v - e, v + e] {
+                            if self.usable(scale, end) {
+                                lo = lo.min(end);
+                                hi = hi.max(end);
+                            }
+                        }
                     }
                 }
             }
@@ -255,7 +420,7 @@ macro_rules! draw_chart {
     ($area:expr, $panel:expr, $xspec:expr, $yspec:expr) => {{
         let panel = $panel;
         let mut chart = ChartBuilder::on($area)
-            .caption(&panel.title, ("sans-serif", 22))
+            .caption(super::typeset(&panel.title), ("sans-serif", 22))
             .margin(12)
             .margin_right(30)
             .x_label_area_size(45)
@@ -264,59 +429,144 @@ macro_rules! draw_chart {
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
+            .x_desc(super::typeset(&panel.x_label))
+            .y_desc(super::typeset(&panel.y_label))
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 17))
-            .light_line_style(RGBColor(235, 235, 235))
+            .light_line_style(RGBColor(246, 246, 246))
             .x_label_formatter(&tick_label)
             .y_label_formatter(&tick_label)
             .draw()
             .map_err(|e| e.to_string())?;
+        let (y_lo, y_hi) = {
+            let r = chart.y_range();
+            (r.start.min(r.end), r.start.max(r.end))
+        };
         for series in &panel.series {
             let color = PALETTE[series.color % PALETTE.len()];
             let style = ShapeStyle::from(&color).stroke_width(2);
             let mut first = true;
-            for segment in &series.segments {
-                let points: Vec<(f64, f64)> = segment
-                    .iter()
-                    .copied()
-                    .filter(|&(x, y)| {
-                        panel.usable(panel.x_scale, x) && panel.usable(panel.y_scale, y)
-                    })
-                    .collect();
-                if points.is_empty() {
-                    continue;
+            // Exactly the entries of `Panel::legend_entries`: a series that draws nothing gets none.
+            let labelled = !series.label.is_empty() && panel.visible(series);
+            for segment in panel.plottable(series) {
+                let points: Vec<(f64, f64)> = segment.iter().map(|(p, _)| *p).collect();
+                if series.arrow && points.len() >= 2 {
+                    // An arrowhead at the last point, along the last piece in pixel space.
+                    let spec = chart.as_coord_spec();
+                    let (a, b) = (points[points.len() - 2], points[points.len() - 1]);
+                    let (pa, pb) = (spec.translate(&a), spec.translate(&b));
+                    let (dx, dy) = ((pb.0 - pa.0) as f64, (pb.1 - pa.1) as f64);
+                    let length = dx.hypot(dy);
+                    if length > 1.0 {
+                        let (ux, uy) = (dx / length, dy / length);
+                        let size = 12.0_f64.min(0.6 * length);
+                        let corner = |side: f64| {
+                            (
+                                (-size * ux + side * 0.45 * size * uy).round() as i32,
+                                (-size * uy - side * 0.45 * size * ux).round() as i32,
+                            )
+                        };
+                        chart
+                            .draw_series(std::iter::once(
+                                EmptyElement::at(b)
+                                    + Polygon::new(vec![(0, 0), corner(1.0), corner(-1.0)], color.filled()),
+                            ))
+                            .map_err(|e| e.to_string())?;
+                    }
                 }
                 let annotation = if series.markers {
+                    // Error bars with caps, clipped to the frame, under the markers.
+                    let bar_style = ShapeStyle::from(&color).stroke_width(1);
+                    let (x_lo, x_hi) = {
+                        let r = chart.x_range();
+                        (r.start.min(r.end), r.start.max(r.end))
+                    };
+                    let finite = |e: f64| e.is_finite() && e > 0.0;
+                    let mut bars = Vec::new();
+                    let mut caps = Vec::new();
+                    for &((x, y), e) in &segment {
+                        let Some([ex, ey]) = e else { continue };
+                        if finite(ey) {
+                            bars.push(vec![(x, (y - ey).max(y_lo)), (x, (y + ey).min(y_hi))]);
+                            for c in [y - ey, y + ey].into_iter().filter(|c| *c >= y_lo && *c <= y_hi) {
+                                caps.push(((x, c), true));
+                            }
+                        }
+                        if finite(ex) {
+                            bars.push(vec![((x - ex).max(x_lo), y), ((x + ex).min(x_hi), y)]);
+                            for c in [x - ex, x + ex].into_iter().filter(|c| *c >= x_lo && *c <= x_hi) {
+                                caps.push(((c, y), false));
+                            }
+                        }
+                    }
+                    chart
+                        .draw_series(bars.into_iter().map(|b| PathElement::new(b, bar_style)))
+                        .map_err(|e| e.to_string())?;
+                    chart
+                        .draw_series(caps.into_iter().map(|(at, horizontal)| {
+                            let cap = if horizontal {
+                                vec![(-5, 0), (5, 0)]
+                            } else {
+                                vec![(0, -5), (0, 5)]
+                            };
+                            EmptyElement::at(at) + PathElement::new(cap, bar_style)
+                        }))
+                        .map_err(|e| e.to_string())?;
                     chart
                         .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
                         .map_err(|e| e.to_string())?
                 } else if series.dashed {
                     chart
-                        .draw_series(DashedLineSeries::new(points, 8, 5, style))
+                        .draw_series(DashedLineSeries::new(points.clone(), 8, 5, style))
                         .map_err(|e| e.to_string())?
                 } else {
+                    if series.dotted_line {
+                        chart
+                            .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                            .map_err(|e| e.to_string())?;
+                    }
                     chart
-                        .draw_series(LineSeries::new(points, style))
+                        .draw_series(LineSeries::new(points.clone(), style))
                         .map_err(|e| e.to_string())?
                 };
-                if first && !series.label.is_empty() {
-                    let dashed = series.dashed;
-                    let markers = series.markers;
+                if first && labelled && (series.markers || segment.len() >= 2) {
+                    let stroke = series.stroke();
                     annotation
-                        .label(series.label.as_str())
+                        .label(super::typeset(&series.label))
                         .legend(move |(x, y)| {
-                            if markers {
-                                PathElement::new(
-                                    vec![(x + 9, y), (x + 13, y)],
-                                    color.stroke_width(8),
+                            // One element type for every stroke: a marker and up to three pieces of line.
+                            let (paths, width): ([Vec<(i32, i32)>; 3], u32) = match stroke {
+                                Stroke::MarkersWithErrors => (
+                                    [
+                                        vec![(11, -7), (11, 7)],
+                                        vec![(7, -7), (15, -7)],
+                                        vec![(7, 7), (15, 7)],
+                                    ],
+                                    1,
+                                ),
+                                Stroke::Markers => ([vec![], vec![], vec![]], 1),
+                                Stroke::Dashed => {
+                                    ([vec![(0, 0), (7, 0)], vec![(12, 0), (19, 0)], vec![]], 2)
+                                }
+                                Stroke::Solid | Stroke::SolidWithMarkers => {
+                                    ([vec![(0, 0), (22, 0)], vec![], vec![]], 2)
+                                }
+                            };
+                            let marker = matches!(
+                                stroke,
+                                Stroke::Markers | Stroke::MarkersWithErrors | Stroke::SolidWithMarkers
+                            );
+                            let line = ShapeStyle::from(&color).stroke_width(width);
+                            let [p0, p1, p2] = paths;
+                            EmptyElement::at((x, y))
+                                + Circle::new(
+                                    (11, 0),
+                                    if marker { 4 } else { 0 },
+                                    if marker { color.filled() } else { TRANSPARENT.filled() },
                                 )
-                            } else if dashed {
-                                PathElement::new(vec![(x, y), (x + 8, y)], style)
-                            } else {
-                                PathElement::new(vec![(x, y), (x + 22, y)], style)
-                            }
+                                + PathElement::new(p0, line)
+                                + PathElement::new(p1, line)
+                                + PathElement::new(p2, line)
                         });
                     first = false;
                 }
@@ -341,7 +591,7 @@ macro_rules! draw_chart {
 }
 
 /// Tick labels: plain decimals between 0.01 and 1e4, otherwise `1e-5` style.
-fn tick_label(v: &f64) -> String {
+pub(crate) fn tick_label(v: &f64) -> String {
     let a = v.abs();
     // Rounding residue of a tick at zero (e.g. 5.6e-16) is printed as 0.
     if a < 1e-12 {
@@ -365,11 +615,11 @@ where
 {
     let x = panel
         .x_range
-        .or_else(|| panel.data_range(|p| p.0, panel.x_scale))
+        .or_else(|| panel.data_range(|p| p.0, panel.x_scale, false))
         .ok_or_else(|| format!("panel `{}` has no plottable x values", panel.title))?;
     let y = panel
         .y_range
-        .or_else(|| panel.data_range(|p| p.1, panel.y_scale))
+        .or_else(|| panel.data_range(|p| p.1, panel.y_scale, true))
         .ok_or_else(|| format!("panel `{}` has no plottable y values", panel.title))?;
     let pad = |(lo, hi): (f64, f64), scale: Scale| match scale {
         Scale::Log => (lo, hi),

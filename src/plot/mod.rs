@@ -21,6 +21,51 @@ pub fn register_fonts() {
     });
 }
 
+/// The figure style's typesetting of a label: Greek letter names become letters (`phi` -> φ, `alpha` -> α,
+/// `sigma`, `theta`, `omega`, `lambda`, `pi`), `T_0` and `T_s` get subscripts (T₀, Tₛ), `+-` becomes ±, and `^2`,
+/// `^-1`, `^-2` become superscripts. Names are replaced as whole words only (letters and digits around them
+/// keep them, so `alphabet` stays); CSV headers and terminal output keep the plain spelling.
+pub fn typeset(text: &str) -> String {
+    const GREEK: [(&str, &str); 7] = [
+        ("phi", "φ"),
+        ("alpha", "α"),
+        ("sigma", "σ"),
+        ("theta", "θ"),
+        ("omega", "ω"),
+        ("lambda", "λ"),
+        ("pi", "π"),
+    ];
+    let mut out = String::with_capacity(text.len());
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        match GREEK.iter().find(|(name, _)| *name == word.as_str()) {
+            Some((_, letter)) => out.push_str(letter),
+            None => out.push_str(word),
+        }
+        word.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_alphanumeric() {
+            word.push(c);
+        } else {
+            flush(&mut word, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    for (plain, set) in [
+        ("T_0", "T₀"),
+        ("T_s", "Tₛ"),
+        ("+-", "±"),
+        ("^-1", "⁻¹"),
+        ("^-2", "⁻²"),
+        ("^2", "²"),
+    ] {
+        out = out.replace(plain, set);
+    }
+    out
+}
+
 pub mod colour;
 pub mod distribution;
 pub mod heatmap;
@@ -105,3 +150,19 @@ macro_rules! render_figure {
     }};
 }
 pub(crate) use render_figure;
+
+#[cfg(test)]
+mod tests {
+    use super::typeset;
+
+    #[test]
+    fn greek_names_become_letters_as_whole_words_only() {
+        assert_eq!(typeset("packing fraction phi"), "packing fraction φ");
+        assert_eq!(typeset("alpha = 0.8, phi_c"), "α = 0.8, φ_c");
+        assert_eq!(
+            typeset("alphabet graphic T_0/r +- 1 sigma"),
+            "alphabet graphic T₀/r ± 1 σ"
+        );
+        assert_eq!(typeset("G2/k^2, F T_0/T_s"), "G2/k², F T₀/Tₛ");
+    }
+}

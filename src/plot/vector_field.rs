@@ -139,7 +139,7 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
-    let root = root.titled(&fig.title, ("sans-serif", 22))?;
+    let root = root.titled(&super::typeset(&fig.title), ("sans-serif", 22))?;
     let (w, _) = root.dim_in_pixel();
     let (main, bar) = root.split_horizontally(w.saturating_sub(185));
     // Equal scales: measure the plotting area, then shrink the longer side to the aspect of the data ranges.
@@ -164,8 +164,10 @@ where
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(&fig.x_label)
-        .y_desc(&fig.y_label)
+        .x_desc(super::typeset(&fig.x_label))
+        .y_desc(super::typeset(&fig.y_label))
+        .x_label_formatter(&super::lines::tick_label)
+        .y_label_formatter(&super::lines::tick_label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .draw()?;

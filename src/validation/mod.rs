@@ -16,6 +16,7 @@
 
 pub mod geometry;
 pub mod plan;
+pub mod recorded;
 pub mod report;
 pub mod run;
 
