@@ -613,12 +613,18 @@ fn draw(
     }
     let (values, limit, scale_text, bar_label) = match args.colour_scale {
         ColourScale::Percentile => {
-            let limit = symmetric_limit(&slice.forces, 0.98);
+            // In 0.01 T_0/r, the force unit of the line figures.
+            let values: Vec<Vec<f64>> = slice
+                .forces
+                .iter()
+                .map(|row| row.iter().map(|f| 100.0 * f).collect())
+                .collect();
+            let limit = symmetric_limit(&values, 0.98);
             (
-                slice.forces.clone(),
+                values,
                 limit,
                 "linear".to_string(),
-                format!("F_AB (T_0/r); linear, clipped at 98th percentile {limit:.2e}"),
+                format!("F_AB / (0.01 T_0/r); linear, clipped at the 98th percentile {limit:.2}"),
             )
         }
         ColourScale::Symlog => {

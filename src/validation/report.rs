@@ -839,16 +839,10 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
         .iter()
         .map(|p| (p.phi, p.md.mean / p.temperature_ratio))
         .collect();
-    let bars: Vec<Vec<(f64, f64)>> = report
+    let errors: Vec<f64> = report
         .pairs
         .iter()
-        .map(|p| {
-            let (m, e) = (
-                p.md.mean / p.temperature_ratio,
-                2.0 * p.md.standard_error / p.temperature_ratio,
-            );
-            vec![(p.phi, m - e), (p.phi, m + e)]
-        })
+        .map(|p| 2.0 * p.md.standard_error / p.temperature_ratio)
         .collect();
     let theory_limit = curves
         .iter()
@@ -868,8 +862,12 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
         }
         panel = panel
             .with_series(Series::new("", vec![(0.10, 0.0), (0.68, 0.0)], 6).dashed())
-            .with_series(Series::from_segments("MD +- 2 sigma", bars.clone(), 3))
-            .with_series(Series::new("MD mean", points.clone(), 3).markers());
+            .with_series(Series::measured(
+                "MD mean +- 2 sigma",
+                points.clone(),
+                errors.clone(),
+                crate::plot::colour::MEASURED[0],
+            ));
         if zoom {
             panel = panel.with_y_range(-1.6 * theory_limit, 1.6 * theory_limit);
         }
@@ -893,7 +891,10 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
     let mut panels = Vec::new();
     for s in &report.structure {
         let mut panel = Panel::new(
-            format!("phi = {}: MD (dots) against theory (lines)", s.phi),
+            format!(
+                "phi = {}: MD (dots; no per-bin errors) against theory (lines)",
+                s.phi
+            ),
             "k r",
             "normalised structure factor",
         )
@@ -918,7 +919,7 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
                     .collect();
             panel = panel
                 .with_series(Series::new(format!("{label} theory"), dense, q))
-                .with_series(Series::new("", md, q).markers());
+                .with_series(Series::new(format!("{label} MD"), md, q).markers());
         }
         panels.push(panel);
     }
