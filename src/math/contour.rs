@@ -17,10 +17,14 @@ pub fn zero_contour(xs: &[f64], ys: &[f64], values: &[Vec<Option<f64>>]) -> Vec<
                 (xs[ix + 1], ys[iy + 1], values[iy + 1][ix + 1]),
                 (xs[ix], ys[iy + 1], values[iy + 1][ix]),
             ];
-            if c.iter().any(|p| p.2.is_none_or(|v| !v.is_finite())) {
+            // A cell with a missing or non-finite corner value has no segment.
+            let Some(v) = c
+                .iter()
+                .map(|p| p.2.filter(|v| v.is_finite()))
+                .collect::<Option<Vec<f64>>>()
+            else {
                 continue;
-            }
-            let v: Vec<f64> = c.iter().map(|p| p.2.unwrap()).collect();
+            };
             let crossing = |a: usize, b: usize| -> Option<(f64, f64)> {
                 let (va, vb) = (v[a], v[b]);
                 if (va >= 0.0) == (vb >= 0.0) {

@@ -157,10 +157,10 @@ where
                 values[iy + 1][ix],
                 values[iy + 1][ix + 1],
             ];
-            if corners.iter().any(Option::is_none) {
+            // A cell with a missing corner value is skipped.
+            let Some(c) = corners.iter().copied().collect::<Option<Vec<[f64; 2]>>>() else {
                 continue;
-            }
-            let c: Vec<[f64; 2]> = corners.iter().map(|v| v.unwrap()).collect();
+            };
             let changes = |k: usize| {
                 let min = c.iter().map(|v| v[k]).fold(f64::INFINITY, f64::min);
                 let max = c.iter().map(|v| v[k]).fold(f64::NEG_INFINITY, f64::max);

@@ -209,6 +209,8 @@ impl Grid {
         let base = cell * (self.capacity + 1);
         let n = self.members[base] as usize;
         let list = &mut self.members[base + 1..base + 1 + n];
+        // Invariant: a disk is listed in the cell it records (kept by every move; checked for a restored state
+        // by `check_restored`, which refuses a cell list that does not list every disk in its own cell).
         let at = list
             .iter()
             .position(|&m| m == disk)

@@ -35,6 +35,7 @@ impl StructureAccumulator {
         shells.dedup();
         let mut multiplicity = vec![0u32; shells.len()];
         for (mx, my) in half_plane(m) {
+            // Invariant: `shells` was built from these very modes just above.
             let s = shells.binary_search(&(mx * mx + my * my)).unwrap();
             multiplicity[s] += 1;
         }
@@ -111,6 +112,8 @@ impl StructureAccumulator {
         }
         for (mx, my) in half_plane(m) {
             let s = ((my + m) as usize) * width + (mx + m) as usize;
+            // Invariant: `shells` holds every |m|^2 of the half plane of `max_mode` (built by `new`; a restored
+            // accumulator is refused by `check_restored` unless its shells are those of its `max_mode`).
             let shell = self.shells.binary_search(&(mx * mx + my * my)).unwrap();
             let (r, h) = (rho[s], heat[s]);
             let k = ((mx * mx + my * my) as f64).sqrt();

@@ -432,6 +432,7 @@ impl Simulation {
         };
         self.engine.resort_by_cell();
         self.records.push(record);
+        // Invariant: the vector is not empty, a record was pushed on the line above.
         self.records.last().expect("just pushed")
     }
 

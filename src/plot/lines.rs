@@ -6,7 +6,8 @@
 //! let panel = Panel::new("S(k)", "k r", "S")
 //!     .with_scales(Scale::Log, Scale::Log)
 //!     .with_series(Series::new("S_nn/n", vec![(0.1, 1.0), (1.0, 0.5)], 0));
-//! render(std::path::Path::new("out.png"), &[panel], (900, 600)).unwrap();
+//! render(std::path::Path::new("out.png"), &[panel], (900, 600))?;
+//! # Ok::<(), grancasimir::Error>(())
 //! ```
 
 use crate::error::{Error, Result};

@@ -276,6 +276,7 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
             bins.push((0.0, [0.0; 5], 0));
             current_bin = b;
         }
+        // Invariant: `bins` is not empty (a bin is pushed above when it is).
         let last = bins.last_mut().expect("pushed");
         last.0 += k;
         for q in 0..5 {
