@@ -110,7 +110,8 @@ pub enum Error {
 }
 
 /// A value as a message shows it: shortest round trip, in exponent form when very large or very small.
-fn show_value(v: f64) -> String {
+/// A number as messages show it: scientific notation outside `[1e-6, 1e9)`.
+pub fn show_value(v: f64) -> String {
     if v != 0.0 && v.is_finite() && !(1e-6..1e9).contains(&v.abs()) {
         format!("{v:e}")
     } else {

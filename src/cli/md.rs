@@ -205,7 +205,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         description.settings.seed + k as u64,
                     )
                 })
-                .collect::<crate::Result<_>>()?;
+                .collect::<crate::Result<_>>()
+                .map_err(|e| box_side_in_file(e, args.config.as_deref()))?;
             if let Some(s) = sims.first() {
                 description
                     .settings
@@ -302,6 +303,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let out = guard.finish()?;
     print_summary(&results, &summary, &out);
     Ok(())
+}
+
+/// An error of the system's size (named `box_side`, a key of the configuration file only) names the file.
+fn box_side_in_file(e: crate::Error, config: Option<&Path>) -> crate::Error {
+    match (&e, config) {
+        (
+            crate::Error::OutOfRange { name, .. } | crate::Error::InvalidParameter { name, .. },
+            Some(path),
+        ) if name == "box_side" => crate::io::config::in_file(e, path),
+        _ => e,
+    }
 }
 
 /// A range error of a merged setting, named as the flag (`tau` -> `--tau`): the configuration file's own values

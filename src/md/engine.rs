@@ -143,7 +143,14 @@ impl Grid {
         let sub = (width / (std::f64::consts::SQRT_2 * disk_radius) + 1e-9).ceil();
         let slots =
             (per_side * per_side) as f64 * ((sub * sub + 2.0).max(FAST_CAPACITY as f64) + 2.0);
-        check_memory("box_side", slots * 4.0)?;
+        check_memory(
+            "box_side",
+            &format!(
+                "box_side = {} gives a cell list of {per_side} x {per_side} cells, which",
+                crate::error::show_value(box_side)
+            ),
+            slots * 4.0,
+        )?;
         let mut bounds: Vec<f64> = (0..=per_side).map(|k| k as f64 * width).collect();
         bounds[per_side] = box_side;
         // Pigeonhole: sub-squares of side < sqrt(2) r hold at most one centre; margin for rounding.
@@ -453,14 +460,23 @@ fn available_memory() -> f64 {
         .unwrap_or(8.0 * (1u64 << 30) as f64)
 }
 
-/// Refuse a state needing `bytes` beyond the available memory, naming the parameter that sets the size.
-fn check_memory(name: &str, bytes: f64) -> Result<()> {
+/// The memory (bytes) a state of `disks` disks needs, generously rounded up.
+pub fn memory_for_disks(disks: f64) -> f64 {
+    disks * BYTES_PER_DISK
+}
+
+/// Refuse a state needing `bytes` beyond the available memory, naming the parameter `name` that sets the size;
+/// `what` says what it sets (`"box_side = 1e5 with phi = 0.3 and r = 1 gives 3e9 disks, which"`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `name`, with the memory needed and available.
+pub fn check_memory(name: &str, what: &str, bytes: f64) -> Result<()> {
     let available = available_memory();
-    if bytes > available {
+    if bytes.is_nan() || bytes > available {
         return Err(Error::invalid(
             name,
             format!(
-                "the system would need about {:.2} GiB of memory, more than the {:.2} GiB available",
+                "{what} would need about {:.3} GiB of memory, more than the {:.2} GiB available",
                 bytes / (1u64 << 30) as f64,
                 available / (1u64 << 30) as f64
             ),
@@ -490,7 +506,33 @@ impl Engine {
         let radius = point.disk_radius();
         let phi = point.packing_fraction();
         let area_per_disk = std::f64::consts::PI * radius * radius;
-        let count = (phi * configuration.free_area() / area_per_disk).round() as usize;
+        let exact = (phi * configuration.free_area() / area_per_disk).round();
+        // The system's size is set by the box (with phi and r): a count beyond the engine's index range or the
+        // memory is refused naming box_side, with the count and the memory it would need.
+        let sized = format!(
+            "box_side = {} with phi = {phi} and r = {radius} gives {} disks",
+            crate::error::show_value(configuration.box_side()),
+            if exact.is_finite() {
+                crate::error::show_value(exact)
+            } else {
+                "more than 1e308".into()
+            }
+        );
+        if exact.is_nan() || exact >= (u32::MAX / 2) as f64 {
+            let memory = if exact.is_finite() {
+                format!(
+                    ", which would need about {:.3e} GiB of memory",
+                    memory_for_disks(exact) / (1u64 << 30) as f64
+                )
+            } else {
+                String::new()
+            };
+            return Err(Error::invalid(
+                "box_side",
+                format!("{sized}{memory}; the engine holds fewer than 2^31 disks"),
+            ));
+        }
+        let count = exact as usize;
         if count < 2 {
             return Err(Error::invalid(
                 "phi",
@@ -500,10 +542,11 @@ impl Engine {
                 ),
             ));
         }
-        if count >= u32::MAX as usize / 2 {
-            return Err(Error::out_of_range("phi", phi, "fewer than 2^31 disks"));
-        }
-        check_memory("phi", count as f64 * BYTES_PER_DISK)?;
+        check_memory(
+            "box_side",
+            &format!("{sized}, which"),
+            memory_for_disks(count as f64),
+        )?;
         let temperature = point.mean_field_temperature();
         let omega = point.enskog_collision_frequency(temperature);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
