@@ -158,14 +158,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !args.reference_only {
         let sizes: Vec<usize> = match &args.sizes {
             Some(s) => {
-                // Two disks at least; the memory a size needs is checked when its engine is set up.
+                // Every size checked before any is timed: the range, then the memory it needs.
+                let gib =
+                    |n: usize| crate::md::engine::memory_for_disks(n as f64) / (1u64 << 30) as f64;
                 if let Some(&n) = s.iter().find(|&&n| !(100..=100_000_000).contains(&n)) {
                     return Err(crate::Error::out_of_range(
                         "--sizes",
                         n as f64,
-                        "100 <= size <= 1e8 disks",
+                        format!(
+                            "100 <= size <= 1e8 disks ({n} disks would need about {:.3} GiB of memory)",
+                            gib(n)
+                        ),
                     )
                     .into());
+                }
+                for &n in s {
+                    crate::md::engine::check_memory(
+                        "--sizes",
+                        &format!("{n} disks"),
+                        crate::md::engine::memory_for_disks(n as f64),
+                    )?;
                 }
                 s.clone()
             }
