@@ -267,7 +267,10 @@ fn new_run(
     })?;
     let references = plan.reference_pairs()?;
     // Every point's state and placement checked before the folder is made or replaced.
-    crate::validation::run::preflight(&plan)?;
+    crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
+        Some(p) => crate::io::config::in_file(e, p),
+        None => e,
+    })?;
     let dir = args.out.clone().unwrap_or_else(|| {
         let stamp: String = utc_now()
             .chars()

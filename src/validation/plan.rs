@@ -228,6 +228,74 @@ impl ValidationPlan {
         {
             return Err(Error::invalid("pair_phis", "the plan has no points"));
         }
+        let most = crate::md::initial::MAX_PLACEMENT_PACKING;
+        for (key, phis) in [
+            ("pair_phis", &self.pair_phis),
+            ("structure_phis", &self.structure_phis),
+            ("triple_phis", &self.triple_phis),
+        ] {
+            if let Some(&phi) = phis.iter().find(|&&phi| !(phi > 0.0 && phi <= most)) {
+                return Err(Error::out_of_range(
+                    key,
+                    phi,
+                    format!("each 0 < phi <= {most} (free-area packing fraction the MD can place)"),
+                ));
+            }
+        }
+        self.validate_geometry()
+    }
+
+    /// The geometry keys one at a time, so that an error names the key that breaks the configuration: `box_side`
+    /// (every point), `radius` (one intruder that fits the box with its images), `distance` (the pair), and
+    /// `triple_distances` (the triples), each only if a point uses it.
+    fn validate_geometry(&self) -> Result<()> {
+        let blame = |key: &'static str| {
+            move |e: Error| match e {
+                Error::OutOfRange { ref name, .. } if name == "box_side" => e,
+                other => Error::invalid(key, other.to_string()),
+            }
+        };
+        Configuration::new(self.box_side, Vec::new(), 1.0)?;
+        // The engine holds fewer than 2^31 disks (of radius 1): a larger box is refused here, before positions
+        // of its intruders lose their precision.
+        let densest = self
+            .pair_phis
+            .iter()
+            .chain(&self.structure_phis)
+            .chain(&self.triple_phis)
+            .fold(0.0f64, |a, &b| a.max(b));
+        let disks = densest * self.box_side * self.box_side / std::f64::consts::PI;
+        if disks >= (u32::MAX / 2) as f64 {
+            return Err(Error::out_of_range(
+                "box_side",
+                self.box_side,
+                format!(
+                    "a box of fewer than 2^31 disks: at phi = {densest} it would hold {} disks, so box_side < {:.0}",
+                    if disks.is_finite() {
+                        crate::error::show_value(disks.round())
+                    } else {
+                        "more than 1e308".into()
+                    },
+                    ((u32::MAX / 2) as f64 * std::f64::consts::PI / densest).sqrt()
+                ),
+            ));
+        }
+        if self.pair_phis.is_empty() && self.triple_phis.is_empty() {
+            return Ok(());
+        }
+        let c = self.box_side / 2.0;
+        Configuration::new(
+            self.box_side,
+            vec![Intruder::new("A", c, c, self.radius)],
+            1.0,
+        )
+        .map_err(blame("radius"))?;
+        self.pair().map_err(blame("distance"))?;
+        if !self.triple_phis.is_empty() {
+            for kind in [PointKind::TripleY, PointKind::TripleX] {
+                self.triple(kind).map_err(blame("triple_distances"))?;
+            }
+        }
         Ok(())
     }
 
@@ -449,6 +517,34 @@ mod tests {
         let old: ValidationPlan = toml::from_str("pair_phis = [0.24]\n").unwrap();
         assert_eq!((old.kick_rate, old.schedule), (1.0, KickSchedule::PerDisk));
         assert_eq!(old.checkpoint_minutes, 2.0);
+    }
+
+    #[test]
+    fn point_and_geometry_keys_are_checked_naming_the_key() {
+        for (key, text) in [
+            ("pair_phis", "pair_phis = [0.95]"),
+            ("structure_phis", "structure_phis = [nan]"),
+            ("triple_phis", "triple_phis = [-0.1]"),
+            ("box_side", "box_side = 0.0"),
+            ("box_side", "box_side = 1e300"),
+            ("radius", "radius = 100.0"),
+            ("distance", "distance = 5.0"),
+            ("triple_distances", "triple_distances = [5.0, 70.0]"),
+        ] {
+            let plan: ValidationPlan = toml::from_str(text).unwrap();
+            let e = plan.validate().unwrap_err().to_string();
+            assert!(e.contains(&format!("`{key}`")), "{text}: {e}");
+        }
+        // Keys no point uses are not checked: intruder-free runs have no radius or distance.
+        let bulk: ValidationPlan = toml::from_str(
+            "pair_phis = []
+triple_phis = []
+radius = 100.0
+distance = 5.0
+",
+        )
+        .unwrap();
+        bulk.validate().unwrap();
     }
 
     #[test]
