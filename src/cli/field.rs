@@ -236,6 +236,19 @@ fn kind_marker(kind: EquilibriumKind) -> (Marker, RGBColor) {
     }
 }
 
+/// A ring radius must be a positive finite length (the default, from the window, is one too).
+fn check_ring_radius(radius: f64) -> crate::Result<()> {
+    if radius.is_finite() && radius > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::out_of_range(
+            "--ring-radius",
+            radius,
+            "ring-radius > 0 (finite, r)",
+        ))
+    }
+}
+
 /// Compute the field, equilibria, subdomains, trajectories and the point table; write CSV and figure if asked.
 ///
 /// # Errors
@@ -252,6 +265,13 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     }
     if args.ode_tolerance <= 0.0 || args.ode_tolerance > 1e-2 || args.ode_tolerance.is_nan() {
         return Err(Error::out_of_range("ode-tolerance", args.ode_tolerance, "(0, 1e-2]").into());
+    }
+    // Checked whenever given, before the field is computed (also when the trajectories do not start on a ring).
+    if let Some(radius) = args.ring_radius {
+        check_ring_radius(radius)?;
+    }
+    if args.trajectories == TrajectoryStarts::Grid && !(1..=100).contains(&args.seeds) {
+        return Err(Error::out_of_range("--seeds", args.seeds as f64, "1..=100").into());
     }
     let configuration = &resolved.configuration;
     let box_side = configuration.box_side();
@@ -297,9 +317,6 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     let force = |p: [f64; 2]| if inside(p) { field.force(p) } else { None };
     let mut starts = Vec::new();
     if args.trajectories == TrajectoryStarts::Grid {
-        if !(1..=100).contains(&args.seeds) {
-            return Err(Error::out_of_range("seeds", args.seeds as f64, "1..=100").into());
-        }
         starts.extend(grid_starts(window, args.seeds, |p| {
             field.force(p).is_some()
         }));
@@ -307,14 +324,7 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     if args.trajectories == TrajectoryStarts::Ring {
         let half = 0.5 * (window[1] - window[0]).min(window[3] - window[2]);
         let radius = args.ring_radius.unwrap_or(0.9 * half);
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(crate::Error::out_of_range(
-                "--ring-radius",
-                radius,
-                "ring-radius > 0 (finite, r)",
-            )
-            .into());
-        }
+        check_ring_radius(radius)?;
         starts.extend(ring_starts(centre, radius, args.ring_count));
     }
     starts.extend(args.start.iter().flatten().copied());

@@ -406,9 +406,9 @@ fn check_range(p: Parameter, range: (f64, f64), box_side: f64, radius: f64) -> a
         };
         Err(Error::out_of_range(
             match p {
-                Parameter::Phi => "phi-range",
-                Parameter::D => "d-range",
-                Parameter::Alpha => "alpha-range",
+                Parameter::Phi => "--phi-range",
+                Parameter::D => "--d-range",
+                Parameter::Alpha => "--alpha-range",
             },
             if range.0 <= 0.0 { range.0 } else { range.1 },
             allowed,

@@ -50,27 +50,53 @@ pub struct Args {
     pub fluid: FluidFlags,
 }
 
+/// Most points of the log grid of wavenumbers.
+pub const MAX_POINTS: usize = 1_000_000;
+
 /// The wavenumbers: `--k` list, else a grid from the flags, else the file's `k` list, else the file's grid,
 /// else the default grid. Every k must be positive and finite.
 pub fn wavenumbers(args: &Args, config: &ConfigFile) -> crate::Result<Vec<f64>> {
     let flag_grid = args.k_min.is_some() || args.k_max.is_some() || args.points.is_some();
-    let ks = if !args.k.is_empty() {
-        args.k.clone()
+    // Where the values come from, so that an error names the flag or the file's key.
+    let (ks, name, from_file) = if !args.k.is_empty() {
+        (args.k.clone(), "--k", false)
     } else if !flag_grid && config.k.is_some() {
-        config.k.clone().unwrap_or_default()
+        (config.k.clone().unwrap_or_default(), "k", true)
     } else {
-        log_grid(
+        let points = args.points.or(config.points).unwrap_or(DEFAULT_POINTS);
+        if points > MAX_POINTS {
+            let name = if args.points.is_some() {
+                "--points"
+            } else {
+                "points"
+            };
+            return Err(Error::out_of_range(
+                name,
+                points as f64,
+                format!("points <= {MAX_POINTS}"),
+            ));
+        }
+        let grid = log_grid(
             args.k_min.or(config.k_min).unwrap_or(DEFAULT_K_MIN),
             args.k_max.or(config.k_max).unwrap_or(DEFAULT_K_MAX),
-            args.points.or(config.points).unwrap_or(DEFAULT_POINTS),
-        )?
+            points,
+        )?;
+        (grid, "k", false)
+    };
+    let in_file = |e: Error| match (&config.source, from_file) {
+        (Some(path), true) => crate::io::config::in_file(e, path),
+        _ => e,
     };
     if ks.is_empty() {
-        return Err(Error::invalid("k", "no wavenumbers given"));
+        return Err(in_file(Error::invalid(name, "no wavenumbers given")));
     }
     for &k in &ks {
         if !(k.is_finite() && k > 0.0 && k <= 1e6) {
-            return Err(Error::out_of_range("k", k, "k > 0 and k <= 1e6 (in 1/r)"));
+            return Err(in_file(Error::out_of_range(
+                name,
+                k,
+                "k > 0 and k <= 1e6 (in 1/r)",
+            )));
         }
     }
     Ok(ks)

@@ -247,9 +247,23 @@ impl ConfigFile {
                 }
                 _ => return e,
             };
-            match &self.source {
-                Some(path) if in_file_key(&name) => in_file(e, path),
-                _ => e,
+            match (&self.source, e) {
+                (Some(path), e) if in_file_key(&name) => in_file(e, path),
+                // A value given as a flag is named as the flag (`xi` -> `--xi`).
+                (_, Error::OutOfRange { value, range, .. }) if given_as_flag(&name) => {
+                    Error::OutOfRange {
+                        name: format!("--{name}"),
+                        value,
+                        range,
+                    }
+                }
+                (_, Error::InvalidParameter { reason, .. }) if given_as_flag(&name) => {
+                    Error::InvalidParameter {
+                        name: format!("--{name}"),
+                        reason,
+                    }
+                }
+                (_, e) => e,
             }
         })
     }
