@@ -450,6 +450,25 @@ pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
     let (rx, ry) = (args.range(px), args.range(py));
     check_range(px, rx, args.box_side, args.radius)?;
     check_range(py, ry, args.box_side, args.radius)?;
+    // A row outside the slice would be left out of the grid and reported as having no interface.
+    if let Some(&v) = args
+        .rows
+        .iter()
+        .flatten()
+        .find(|&&v| !(v >= ry.0 && v <= ry.1))
+    {
+        return Err(Error::out_of_range(
+            "--rows",
+            v,
+            format!(
+                "values of {} within the slice's range [{}, {}]",
+                py.key(),
+                ry.0,
+                ry.1
+            ),
+        )
+        .into());
+    }
     let rows = args.rows.clone().unwrap_or_else(|| default_rows(plane));
     let xs = grid_with_rows(rx, size.nx, &[]);
     let ys = grid_with_rows(ry, size.ny, &rows);
