@@ -97,9 +97,11 @@ impl RunLock {
             {
                 Ok(mut f) => {
                     use std::io::Write;
-                    f.write_all(text.as_bytes())
-                        .and_then(|()| f.sync_all())
-                        .map_err(|e| Error::io(&path, e))?;
+                    if let Err(e) = f.write_all(text.as_bytes()).and_then(|()| f.sync_all()) {
+                        drop(f);
+                        let _ = std::fs::remove_file(&path);
+                        return Err(Error::io(&path, e));
+                    }
                     return Ok(RunLock { path });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
@@ -149,6 +151,24 @@ impl Drop for RunLock {
 pub struct RunFolderGuard {
     dir: PathBuf,
     lock: Option<RunLock>,
+    /// The folder this one is to replace, until [`RunFolderGuard::finish`] has done so.
+    replaces: Option<PathBuf>,
+}
+
+impl Drop for RunFolderGuard {
+    /// A replacement that did not complete (an error) leaves the old folder as it was and keeps what it wrote
+    /// (a run stopped after its first checkpoint can be continued): say where, so that nothing is left unseen.
+    fn drop(&mut self) {
+        if let Some(target) = &self.replaces {
+            eprintln!(
+                "note: {} is unchanged; the unfinished run that was to replace it stays in {} (continue it with \
+                 --resume {}, or remove it)",
+                target.display(),
+                self.dir.display(),
+                self.dir.display()
+            );
+        }
+    }
 }
 
 fn sibling(target: &Path, tag: &str) -> Result<PathBuf> {
@@ -219,8 +239,18 @@ impl RunFolderGuard {
             }
             Err(e) => return Err(Error::io(&dir, e)),
         }
-        let lock = RunLock::acquire(&dir)?;
-        write_marker(&dir, &marker)?;
+        // The folder is new and this process's: if it cannot be locked and marked (a full disk), it goes again.
+        let lock = RunLock::acquire(&dir).and_then(|lock| {
+            write_marker(&dir, &marker)?;
+            Ok(lock)
+        });
+        let lock = match lock {
+            Ok(lock) => lock,
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&dir);
+                return Err(e);
+            }
+        };
         if exists {
             eprintln!(
                 "writing into {}; it replaces {} when the run completes",
@@ -231,6 +261,7 @@ impl RunFolderGuard {
         Ok(RunFolderGuard {
             dir,
             lock: Some(lock),
+            replaces: exists.then(|| target.to_path_buf()),
         })
     }
 
@@ -244,8 +275,10 @@ impl RunFolderGuard {
     pub fn resume(dir: &Path, command: &str, digest: u64, settings_file: &Path) -> Result<Self> {
         let lock = RunLock::acquire(dir)?;
         let hex = format!("{digest:016x}");
+        let mut replaces = None;
         match read_marker(dir)? {
             Some(m) => {
+                replaces = m.replaces.as_ref().map(|name| parent_of(dir).join(name));
                 if m.command != command {
                     return Err(Error::Checkpoint {
                         path: dir.join(MARKER),
@@ -278,6 +311,7 @@ impl RunFolderGuard {
         Ok(RunFolderGuard {
             dir: dir.to_path_buf(),
             lock: Some(lock),
+            replaces,
         })
     }
 
@@ -308,6 +342,7 @@ impl RunFolderGuard {
             None
         };
         std::fs::rename(&self.dir, &target).map_err(|e| Error::io(&target, e))?;
+        self.replaces = None;
         sync_dir(parent_of(&target))?;
         // The lock file moved with the folder.
         self.lock = Some(RunLock {
