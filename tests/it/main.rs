@@ -8,5 +8,6 @@ mod maps;
 mod md;
 mod reproduce;
 mod safety;
+mod safety_cases;
 mod theory;
 mod validate;

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-fn scratch(name: &str) -> PathBuf {
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("grancasimir-safety-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
@@ -17,7 +17,7 @@ fn scratch(name: &str) -> PathBuf {
 
 /// A small system (L = 40, two R = 4 intruders, about 130 disks): an `md` run of a few intervals takes well
 /// under a second.
-fn tiny_config(dir: &Path) -> PathBuf {
+pub(crate) fn tiny_config(dir: &Path) -> PathBuf {
     let path = dir.join("tiny.toml");
     std::fs::write(
         &path,
@@ -28,31 +28,34 @@ fn tiny_config(dir: &Path) -> PathBuf {
     path
 }
 
-fn md(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+/// `md CONFIG --out OUT` with short defaults (`--tau 5 --warmup 10 --samples 1 --intervals 3`), each replaced by
+/// the same flag in `extra` (a flag given twice would be a usage error before any range check).
+pub(crate) fn md(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut a = vec![
         "md",
         config.to_str().unwrap(),
-        "--tau",
-        "5",
-        "--warmup",
-        "10",
-        "--samples",
-        "1",
         "--out",
         out.to_str().unwrap(),
     ];
-    if !extra.contains(&"--intervals") {
-        a.extend(["--intervals", "3"]);
+    for (flag, value) in [
+        ("--tau", "5"),
+        ("--warmup", "10"),
+        ("--samples", "1"),
+        ("--intervals", "3"),
+    ] {
+        if !extra.contains(&flag) {
+            a.extend([flag, value]);
+        }
     }
     a.extend(extra);
     run_cli(&a)
 }
 
-fn stderr(o: &std::process::Output) -> String {
+pub(crate) fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn rows(dir: &Path) -> Vec<String> {
+pub(crate) fn rows(dir: &Path) -> Vec<String> {
     std::fs::read_to_string(dir.join("intervals.csv"))
         .unwrap()
         .lines()

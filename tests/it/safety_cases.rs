@@ -1,0 +1,666 @@
+//! Integration tests of issue 15, continued: the cases of its list not covered by `safety.rs` (validate resumes,
+//! plan ranges, named flag errors, sizes and durations, a second writer and a killed one, a full disk, a damaged
+//! partial outcome). docs/safety.md lists every case of the issue with the test that shows it.
+
+use crate::common::run_cli;
+use crate::safety::{md, rows, scratch, stderr, tiny_config};
+use grancasimir::validation::run::run_point;
+use grancasimir::validation::{run_plan, Mode, RunFolder, ValidationPlan};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// A one-point quick plan on a small box (267 disks): a validate run of about two seconds.
+fn one_point_plan(dir: &Path) -> PathBuf {
+    let path = dir.join("plan.toml");
+    std::fs::write(
+        &path,
+        "pair_phis = [0.24]\nstructure_phis = []\ntriple_phis = []\nquick_minutes = 0.02\ntau = 10.0\n\
+         max_mode = 2\nbox_side = 60.0\nradius = 4.0\ndistance = 14.0\nreplicas = 1\n",
+    )
+    .unwrap();
+    path
+}
+
+fn tau_line(dir: &Path) -> Option<String> {
+    let report = std::fs::read_to_string(dir.join("report.md")).ok()?;
+    let at = report.find("tau = ")?;
+    Some(report[at..].split(',').next()?.to_string())
+}
+
+#[test]
+fn validate_resume_refuses_settings_and_an_edited_plan_and_keeps_its_tau() {
+    let base = scratch("validate-resume");
+    let plan = one_point_plan(&base);
+    let run = base.join("run");
+    let o = run_cli(&[
+        "validate",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        tau_line(&run).as_deref(),
+        Some("tau = 10 collisions per disk")
+    );
+    // Settings, --out and --force with --resume: usage errors naming both flags (they were silently ignored).
+    for extra in [
+        vec!["--out", "elsewhere"],
+        vec!["--force"],
+        vec!["--plan", "other.toml"],
+        vec!["--minutes", "1"],
+        vec!["--target-error", "0.1"],
+        vec!["--replicas", "3"],
+        vec!["--seed", "99"],
+        vec!["--full"],
+        vec!["--geometry", "axis"],
+    ] {
+        let mut a = vec!["validate", "--resume", run.to_str().unwrap()];
+        a.extend(&extra);
+        let o = run_cli(&a);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        let e = stderr(&o);
+        assert!(
+            e.contains("'--resume <DIR>' cannot be used with") && e.contains(extra[0]),
+            "{extra:?}: {e}"
+        );
+    }
+    // The plan edited after the run started (tau 10 -> 12): refused, naming the file; nothing rewritten.
+    let saved = run.join("plan.toml");
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert!(text.contains("tau = 10.0"), "{text}");
+    let report = std::fs::read_to_string(run.join("report.md")).unwrap();
+    std::fs::write(&saved, text.replace("tau = 10.0", "tau = 12.0")).unwrap();
+    let o = run_cli(&["validate", "--resume", run.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("plan.toml") && stderr(&o).contains("edited after the run started"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(run.join("report.md")).unwrap(),
+        report
+    );
+    // Restored, with its point unfinished: the resume runs it again under the plan's own tau.
+    std::fs::write(&saved, &text).unwrap();
+    std::fs::remove_file(run.join("points/pair-0.24.json")).unwrap();
+    let o = run_cli(&["validate", "--resume", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(run.join("points/pair-0.24.json").exists());
+    assert_eq!(
+        tau_line(&run).as_deref(),
+        Some("tau = 10 collisions per disk")
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn plan_range_and_geometry_errors_name_key_and_file_before_any_folder() {
+    let base = scratch("plan-ranges");
+    let plan = base.join("bad-plan.toml");
+    let out = base.join("out");
+    for (line, key, says) in [
+        ("pair_phis = [0.95]", "pair_phis", "0 < phi <= 0.8"),
+        ("box_side = 0.0", "box_side", "box_side > 0"),
+        ("box_side = 1e300", "box_side", "fewer than 2^31 disks"),
+        ("radius = 100.0", "radius", "does not fit"),
+        ("distance = 5.0", "distance", "overlap"),
+    ] {
+        std::fs::write(&plan, format!("{line}\nquick_minutes = 0.02\n")).unwrap();
+        let started = Instant::now();
+        let o = run_cli(&[
+            "validate",
+            "--plan",
+            plan.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{line}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("bad-plan.toml") && e.contains(&format!("`{key}`")) && e.contains(says),
+            "{line}: {e}"
+        );
+        assert!(!out.exists(), "{line}: the folder was made");
+        assert!(started.elapsed() < Duration::from_secs(30), "{line}");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn bad_values_of_phase_field_state_and_structure_flags_are_named_errors() {
+    // (arguments, text the message must hold, text it must not hold)
+    let cases: [(&[&str], &str, &str); 10] = [
+        (
+            &["phase", "--rows", "2.0,nan"],
+            "`--rows` = NaN",
+            "panicked",
+        ),
+        (
+            &["phase", "--nx", "3", "--ny", "3", "--rows", "2.0"],
+            "`--rows` = 2",
+            "panicked",
+        ),
+        (&["phase", "--tolerance", "nan"], "`--tolerance`", "`phi`"),
+        (
+            &["phase", "--alpha-range", "-1,0.5"],
+            "`--alpha-range` = -1",
+            "unexpected argument",
+        ),
+        (
+            &["phase", "--nx", "3", "--ny", "3", "--others", "500"],
+            "invalid parameter `--others`: value 500",
+            "panicked",
+        ),
+        (
+            &["field", "--ring-radius", "nan"],
+            "`--ring-radius` = NaN",
+            "panicked",
+        ),
+        (
+            &["field", "--trajectories", "ring", "--ring-radius", "-3"],
+            "`--ring-radius` = -3",
+            "panicked",
+        ),
+        (
+            &["state", "--phi", "0.3", "--xi", "1e308"],
+            "`--xi` = 1e308",
+            "panicked",
+        ),
+        (
+            &["structure", "--phi", "0.3", "--k", "1e308"],
+            "`--k` = 1e308",
+            "panicked",
+        ),
+        (
+            &["structure", "--phi", "0.3", "--points", "100000000"],
+            "`--points`",
+            "panicked",
+        ),
+    ];
+    for (args, says, never) in cases {
+        let started = Instant::now();
+        let o = run_cli(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(says) && !e.contains(never), "{args:?}: {e}");
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            !out.contains("NaN") && !out.contains("inf"),
+            "{args:?}: {out}"
+        );
+        assert!(started.elapsed() < Duration::from_secs(20), "{args:?}");
+    }
+}
+
+#[test]
+fn md_sizes_and_durations_are_refused_up_front_saying_what_they_need() {
+    let base = scratch("md-sizes");
+    let config = tiny_config(&base);
+    let out = base.join("out");
+    for (flag, range) in [
+        ("--tau", "0 < tau <= 1e7"),
+        ("--warmup", "0 <= warmup <= 1e7"),
+        ("--kick-rate", "0 < kick_rate <= 1000"),
+    ] {
+        let started = Instant::now();
+        let o = md(&config, &out, &[flag, "1e300"]);
+        assert_eq!(o.status.code(), Some(2), "{flag}");
+        let e = stderr(&o);
+        assert!(
+            e.contains(&format!("`{flag}` = 1e300")) && e.contains(range),
+            "{e}"
+        );
+        assert!(started.elapsed() < Duration::from_secs(10), "{flag}");
+        assert!(!out.exists());
+    }
+    // Ranges that each pass but add up to more than a year of events: refused, saying how long it would take.
+    let o = run_cli(&[
+        "md",
+        "--intervals",
+        "100000000",
+        "--tau",
+        "1e7",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`--intervals`")
+            && stderr(&o).contains("years at 1e8 events per second"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    // A box too large for the engine, and one too large for the memory: named, with what it would need.
+    let huge = base.join("huge.toml");
+    for (side, needs) in [("1e300", "more than 1e308 disks"), ("1e5", "GiB of memory")] {
+        std::fs::write(
+            &huge,
+            format!("phi = 0.3\nalpha = 0.8\nbox_side = {side}\n"),
+        )
+        .unwrap();
+        let o = md(&huge, &out, &[]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = stderr(&o);
+        assert!(
+            e.contains("huge.toml") && e.contains("`box_side`") && e.contains(needs),
+            "{e}"
+        );
+        assert!(!out.exists());
+    }
+    // bench: refused before anything is timed, with the memory the size would need.
+    let o = run_cli(&["bench", "md", "--sizes", "1000,1000000000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`--sizes` = 1e9") && stderr(&o).contains("GiB of memory"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(o.stdout.is_empty());
+    let o = run_cli(&["bench", "md", "--sizes", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`--sizes` = 0") && !stderr(&o).contains("intruder"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn an_intruder_touching_its_own_image_is_refused_naming_the_rule() {
+    let base = scratch("fit");
+    let config = base.join("fit.toml");
+    std::fs::write(
+        &config,
+        "phi = 0.3\nalpha = 0.8\nbox_side = 22.0\n[[intruder]]\nx = 11.0\ny = 11.0\nradius = 10.0\n",
+    )
+    .unwrap();
+    let out = base.join("out");
+    let o = md(&config, &out, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("fit.toml") && e.contains("intruder A") && e.contains("need L > 2 R + 2 r"),
+        "{e}"
+    );
+    assert!(!out.exists());
+    // The library refuses it too, and accepts the smallest box that leaves a disk's room.
+    let intruder = || vec![grancasimir::Intruder::new("A", 11.0, 11.0, 10.0)];
+    assert!(grancasimir::Configuration::new(22.0, intruder(), 1.0).is_err());
+    assert!(grancasimir::Configuration::new(22.5, intruder(), 1.0).is_ok());
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Arguments of a long `md` run of the tiny system (about 130 disks, intervals of one collision per disk).
+fn long_md(config: &Path, out: &Path, intervals: &str) -> Vec<String> {
+    [
+        "md",
+        config.to_str().unwrap(),
+        "--tau",
+        "1",
+        "--warmup",
+        "10",
+        "--samples",
+        "0",
+        "--intervals",
+        intervals,
+        "--out",
+        out.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+fn data_rows(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("intervals.csv"))
+        .map(|t| {
+            t.lines()
+                .filter(|l| !l.starts_with('#'))
+                .count()
+                .saturating_sub(1)
+        })
+        .unwrap_or(0)
+}
+
+/// A real second writer while a run is going, then that run killed (SIGKILL, so it leaves its lock behind)
+/// before its first periodic checkpoint (5 minutes by default): the second writer is refused naming the
+/// running process, the dead writer's lock is taken over, and the run resumes from the checkpoint written right
+/// after its warm-up, to the same intervals as a run never stopped.
+#[test]
+fn a_second_writer_is_refused_and_a_killed_run_resumes_from_its_first_checkpoint() {
+    let base = scratch("writers");
+    let config = tiny_config(&base);
+    let run = base.join("run");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_grancasimir"))
+        .args(long_md(&config, &run, "10000000"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    let started = Instant::now();
+    while data_rows(&run) < 20 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the run wrote no intervals"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let lock = std::fs::read_to_string(run.join(".lock")).unwrap();
+    assert!(lock.starts_with(&format!("{pid} ")), "{lock}");
+    assert!(
+        run.join("checkpoint.json").exists(),
+        "no checkpoint after the warm-up"
+    );
+    let holder = format!("in use by process {pid}");
+    let o = run_cli(&["md", "--resume", run.to_str().unwrap(), "--intervals", "5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains(&holder), "{}", stderr(&o));
+    let o = md(&config, &run, &["--force"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains(&holder), "{}", stderr(&o));
+    let o = md(&config, &run, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("already exists"), "{}", stderr(&o));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(data_rows(&run) >= 20);
+    assert!(run.join(".lock").exists(), "a killed run leaves its lock");
+    // The lock of the dead process is stale: taken over; the run continues from its first checkpoint.
+    let o = run_cli(&["md", "--resume", run.to_str().unwrap(), "--intervals", "30"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!run.join(".lock").exists());
+    let straight = base.join("straight");
+    let a: Vec<String> = long_md(&config, &straight, "30");
+    let o = run_cli(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(rows(&run), rows(&straight));
+    assert_eq!(rows(&run).len(), 31);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Names in `dir` that look like temporaries of the atomic writer or of a folder replacement.
+fn temporaries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.contains(".tmp-") || n.contains(".replacing-"))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A full disk. Two ways, with the real binary:
+/// * a small tmpfs in a private mount namespace (`unshare -rm`; skipped with a note where user namespaces are
+///   not allowed): "No space left on device" on the checkpoint (64 KiB) and on `intervals.csv` (160 KiB), then
+///   the disk grown and the run resumed;
+/// * a file-size limit (`ulimit -f`, SIGXFSZ ignored so the write fails with EFBIG), which needs no privilege.
+///
+/// Each time the error names the file, no temporary is left behind and the run folder's lock is released.
+#[test]
+fn a_full_disk_names_the_file_and_leaves_no_temporary() {
+    let base = scratch("disk");
+    let config = tiny_config(&base);
+    let bin = env!("CARGO_BIN_EXE_grancasimir");
+    let quote = |p: &Path| format!("'{}'", p.display());
+    let args = |out: &str| {
+        format!(
+            "md {} --tau 1 --warmup 10 --samples 0 --intervals 2000 --checkpoint-minutes 60 --out {out}",
+            quote(&config)
+        )
+    };
+    // The file-size limit: the checkpoint (about 78 KB) is the first file beyond 16 blocks.
+    let under_limit = |extra: &str, out: &Path| {
+        Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "trap '' XFSZ; ulimit -f 16; exec '{bin}' {} {extra}",
+                args(&quote(out))
+            ))
+            .output()
+            .unwrap()
+    };
+    let limited = base.join("limited");
+    let o = under_limit("", &limited);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let too_large =
+        |dir: &Path| format!("{}: File too large", dir.join("checkpoint.json").display());
+    assert!(stderr(&o).contains(&too_large(&limited)), "{}", stderr(&o));
+    assert!(
+        temporaries(&limited).is_empty(),
+        "{:?}",
+        temporaries(&limited)
+    );
+    assert!(!limited.join(".lock").exists());
+    assert!(!limited.join("checkpoint.json").exists());
+    // --force over a finished run, failing the same way: the old run is untouched, the unfinished replacement
+    // is named on standard error and can be continued, and then it replaces the old run.
+    let good = base.join("good");
+    let o = run_cli(&["md", "--resume", limited.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::rename(&limited, &good).unwrap();
+    let before = rows(&good);
+    assert_eq!(before.len(), 2001);
+    let o = under_limit("--force", &good);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let sibling = base.join(
+        std::fs::read_dir(&base)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .find(|n| n.starts_with(".good.replacing-"))
+            .expect("the unfinished replacement"),
+    );
+    let e = stderr(&o);
+    assert!(e.contains(&too_large(&sibling)), "{e}");
+    assert!(
+        e.contains(&format!(
+            "note: {} is unchanged; the unfinished run that was to replace it stays in {}",
+            good.display(),
+            sibling.display()
+        )),
+        "{e}"
+    );
+    assert_eq!(rows(&good), before);
+    assert!(temporaries(&sibling).is_empty() && !sibling.join(".lock").exists());
+    let o = run_cli(&["md", "--resume", sibling.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!sibling.exists());
+    assert_eq!(rows(&good), before, "the same seed, the same run");
+    // The tmpfs: everything is checked inside the namespace (the mounts vanish with it), results written outside.
+    let probe = Command::new("unshare")
+        .args(["-rm", "sh", "-c", "true"])
+        .stderr(Stdio::null())
+        .status();
+    if !probe.is_ok_and(|s| s.success()) {
+        eprintln!("note: no private mount namespace (unshare -rm): the tmpfs part of the full-disk test is skipped");
+        let _ = std::fs::remove_dir_all(&base);
+        return;
+    }
+    let (small, medium) = (base.join("m64"), base.join("m160"));
+    std::fs::create_dir_all(&small).unwrap();
+    std::fs::create_dir_all(&medium).unwrap();
+    let report = base.join("report");
+    let script = format!(
+        "set -u
+         mount -t tmpfs -o size=64k tmpfs {s} || exit 77
+         mount -t tmpfs -o size=160k tmpfs {m} || exit 77
+         '{bin}' {a1} >/dev/null 2>{r}/err-checkpoint; echo $? >{r}/code-checkpoint
+         ls -A {s}/run >{r}/ls-checkpoint
+         '{bin}' {a2} >/dev/null 2>{r}/err-csv; echo $? >{r}/code-csv
+         ls -A {m}/run >{r}/ls-csv
+         mount -o remount,size=8m {m}
+         '{bin}' md --resume {m}/run >/dev/null 2>{r}/err-resume; echo $? >{r}/code-resume
+         ls -A {m}/run >{r}/ls-resume
+         grep -vc '^#' {m}/run/intervals.csv >{r}/rows-resume
+         head -c 16m /dev/zero >{m}/filler 2>/dev/null
+         '{bin}' {a2} --force >/dev/null 2>{r}/err-force; echo $? >{r}/code-force
+         ls -A {m} >{r}/ls-force
+         grep -vc '^#' {m}/run/intervals.csv >{r}/rows-force
+         exit 0",
+        s = quote(&small),
+        m = quote(&medium),
+        r = quote(&report),
+        a1 = args(&format!("{}/run", quote(&small))),
+        a2 = args(&format!("{}/run", quote(&medium))),
+    );
+    std::fs::create_dir_all(&report).unwrap();
+    let o = Command::new("unshare")
+        .args(["-rm", "sh", "-c", &script])
+        .output()
+        .unwrap();
+    if o.status.code() == Some(77) {
+        eprintln!(
+            "note: tmpfs cannot be mounted here: the tmpfs part of the full-disk test is skipped"
+        );
+        let _ = std::fs::remove_dir_all(&base);
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read = |name: &str| std::fs::read_to_string(report.join(name)).unwrap();
+    for (case, file) in [("checkpoint", "checkpoint.json"), ("csv", "intervals.csv")] {
+        assert_eq!(read(&format!("code-{case}")).trim(), "2", "{case}");
+        let e = read(&format!("err-{case}"));
+        assert!(
+            e.contains(&format!("run/{file}: No space left on device")),
+            "{case}: {e}"
+        );
+        let names = read(&format!("ls-{case}"));
+        assert!(
+            !names.contains(".tmp-") && !names.contains(".lock"),
+            "{case}: {names}"
+        );
+    }
+    // The checkpoint written before the disk filled is intact: with room again, the run resumes and completes.
+    assert_eq!(read("code-resume").trim(), "0", "{}", read("err-resume"));
+    assert!(read("ls-resume").contains("summary.json"));
+    assert_eq!(read("rows-resume").trim(), "2001");
+    // --force on a disk with no room left: refused naming the file; the old run stays, nothing else is left.
+    assert_eq!(read("code-force").trim(), "2", "{}", read("err-force"));
+    assert!(
+        read("err-force").contains("No space left on device"),
+        "{}",
+        read("err-force")
+    );
+    assert!(
+        !read("ls-force").contains(".replacing-"),
+        "{}",
+        read("ls-force")
+    );
+    assert_eq!(read("rows-force").trim(), "2001");
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// A one-pair full-mode plan on a small box (131 disks): one replica, a checkpoint after every chunk.
+fn small_plan(full_intervals: usize) -> ValidationPlan {
+    ValidationPlan {
+        pair_phis: vec![0.3],
+        structure_phis: vec![],
+        triple_phis: vec![],
+        box_side: 40.0,
+        radius: 4.0,
+        distance: 14.0,
+        tau: 5.0,
+        max_mode: 2,
+        full_intervals,
+        replicas: 1,
+        checkpoint_minutes: 0.0,
+        ..ValidationPlan::default()
+    }
+}
+
+/// `partial.json` of an interrupted point with a wall time below zero or beyond a year (an edited file): the
+/// resume refuses it naming the file and the key (a negative value panicked converting to a `Duration`).
+#[test]
+fn a_partial_outcome_with_wall_seconds_outside_a_year_is_refused() {
+    let base = scratch("partial");
+    let folder = RunFolder::new(base.join("cut"), 0.0);
+    let plan = small_plan(10);
+    let point = &plan.points().unwrap()[0];
+    run_point(
+        &plan,
+        point,
+        0,
+        Mode::Full,
+        Duration::MAX,
+        &|_| {},
+        Some(&folder),
+    )
+    .unwrap();
+    let path = folder.point_dir(&point.label).join("partial.json");
+    let mut partial: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for bad in [-5.0, 1e300] {
+        partial["wall_seconds"] = serde_json::json!(bad);
+        std::fs::write(&path, partial.to_string()).unwrap();
+        let e = run_plan(&small_plan(20), Mode::Full, &|_, _| {}, Some(&folder))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("partial.json") && e.contains("wall_seconds"),
+            "{bad}: {e}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Every printing command, with its standard output closed (a reader gone: exit 0, quietly) and full
+/// (`/dev/full`: exit 2 naming the stream); the issue found a panic in all of them but `structure`.
+#[test]
+fn every_printing_command_survives_a_closed_or_full_standard_output() {
+    let bin = env!("CARGO_BIN_EXE_grancasimir");
+    let commands: [&[&str]; 6] = [
+        &["state", "--phi", "0.3"],
+        &["structure", "--phi", "0.3"],
+        &["force", "data/configs/reference.toml"],
+        &[
+            "nonadditivity",
+            "data/configs/triple-x.toml",
+            "--target",
+            "A",
+        ],
+        &["phase", "--nx", "3", "--ny", "3"],
+        &["field", "--grid", "4x4", "--seeds", "1"],
+    ];
+    for args in commands {
+        let mut child = Command::new(bin)
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
+        if Path::new("/dev/full").exists() {
+            let full = std::fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap();
+            let o = Command::new(bin)
+                .args(args)
+                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .stdout(full)
+                .output()
+                .unwrap();
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+            let e = stderr(&o);
+            assert!(
+                e.contains("cannot write to standard output")
+                    || e.contains("I/O error on <stdout>: No space left"),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}
