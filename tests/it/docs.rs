@@ -574,3 +574,63 @@ fn configuration_tables_match_the_types() {
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// The backticked names in the last column of a Markdown table row (`\|` is a pipe inside a cell).
+fn last_cell_names(row: &str) -> Vec<String> {
+    let row = row.trim().replace("\\|", " ");
+    let cells: Vec<&str> = row.trim_matches('|').split('|').collect();
+    let last = cells.last().copied().unwrap_or("");
+    last.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Whether the test `module::name` (a module of tests/it) or `path::tests::name` (a unit test under src/)
+/// exists: a function of that name in that file.
+fn test_exists(cited: &str) -> bool {
+    let parts: Vec<&str> = cited.split("::").collect();
+    let Some((name, path)) = parts.split_last() else {
+        return false;
+    };
+    let file = if path.len() == 1 && root().join(format!("tests/it/{}.rs", path[0])).is_file() {
+        root().join(format!("tests/it/{}.rs", path[0]))
+    } else {
+        let modules: Vec<&str> = path.iter().copied().filter(|m| *m != "tests").collect();
+        let base = root().join("src").join(modules.join("/"));
+        let file = base.with_extension("rs");
+        if file.is_file() {
+            file
+        } else {
+            base.join("mod.rs")
+        }
+    };
+    std::fs::read_to_string(file).is_ok_and(|text| text.contains(&format!("fn {name}(")))
+}
+
+#[test]
+fn safety_cases_cite_existing_tests() {
+    let text = std::fs::read_to_string(root().join("docs/safety.md")).unwrap();
+    let mut cited = 0;
+    let mut missing = Vec::new();
+    for row in text
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| case"))
+    {
+        for name in last_cell_names(row) {
+            cited += 1;
+            if !test_exists(&name) {
+                missing.push(name);
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/safety.md cites tests that do not exist: {missing:?}"
+    );
+    assert!(cited >= 40, "only {cited} tests cited");
+    // The check itself: a name that is not a test is caught.
+    assert!(!test_exists("safety::no_such_test"));
+    assert!(test_exists("io::atomic::tests::temporaries_are_unique"));
+}
