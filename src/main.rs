@@ -11,7 +11,11 @@ fn main() -> std::process::ExitCode {
         Err(e) if is_broken_pipe(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // Nothing more can be said if stderr itself is gone.
-            let _ = writeln!(std::io::stderr(), "error: {}", error_chain(&e));
+            let _ = writeln!(
+                std::io::stderr(),
+                "error: {}",
+                grancasimir::cli::error_chain(&e)
+            );
             std::process::ExitCode::from(2)
         }
     }
@@ -54,21 +58,4 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
         c.downcast_ref::<std::io::Error>()
             .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
     })
-}
-
-/// The error and its causes, `: `-separated, leaving out a cause whose text the message already contains
-/// (the crate's own errors name their source in their message, as `I/O error on PATH: SOURCE`).
-fn error_chain(e: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in e.chain() {
-        let part = cause.to_string();
-        if text.contains(&part) {
-            continue;
-        }
-        if !text.is_empty() {
-            text.push_str(": ");
-        }
-        text.push_str(&part);
-    }
-    text
 }

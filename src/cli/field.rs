@@ -200,7 +200,9 @@ pub fn point_name(i: usize) -> String {
     }
 }
 
-fn stop_text(
+/// Why a trajectory ended, as the `stop` column of `PREFIX-trajectories.csv` writes it: `stationary`,
+/// `left-window`, `exclusion-zone`, `length-limit`, `step-limit` or `step-underflow`.
+pub fn stop_text(
     stop: StopReason,
     last: [f64; 2],
     window: [f64; 4],
@@ -241,6 +243,19 @@ fn kind_marker(kind: EquilibriumKind) -> (Marker, RGBColor) {
 /// A bad configuration file or flags, an unwritable file.
 pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
     let resolved = args.flags.resolve(&args.config)?;
+    execute_with(args, &resolved)
+}
+
+/// As [`execute`] with the state point, model and fixed intruders already resolved (`args.config` and
+/// `args.flags` then serve only the header lines of the CSV files): the entry point for a configuration held in
+/// memory, as in the Python bindings.
+///
+/// # Errors
+/// As [`execute`].
+pub fn execute_with(
+    args: &Args,
+    resolved: &crate::cli::force::Resolved,
+) -> anyhow::Result<FieldOutput> {
     if !(args.test_radius > 0.0 && args.test_radius.is_finite()) {
         return Err(Error::out_of_range("test-radius", args.test_radius, "(0, inf)").into());
     }
@@ -354,7 +369,7 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
         .map(|(i, &p)| PointForce::new(point_name(i), p, field.force(p)))
         .collect();
     let mut files = Vec::new();
-    let header = field_header(args, &resolved, window, s);
+    let header = field_header(args, resolved, window, s);
     if let Some(prefix) = &args.out {
         let path = with_suffix(prefix, "-grid.csv");
         let mut rows = Vec::new();
@@ -455,7 +470,7 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
         files.push(path);
     }
     if let Some(path) = &args.plot {
-        draw(path, args, &resolved, &field, &map, &table, window)?;
+        draw(path, args, resolved, &field, &map, &table, window)?;
         files.push(path.clone());
     }
     Ok(FieldOutput { map, table, files })

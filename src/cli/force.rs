@@ -121,22 +121,52 @@ impl ModelFlags {
             (None, None),
         )?;
         let options = self.switches.apply(file.model);
-        let configuration = file
-            .configuration(point.disk_radius())?
-            .ok_or_else(|| {
-                Error::invalid(
-                    "box_side",
-                    "the configuration file has no `box_side` and no `[[intruder]]` tables",
-                )
-            })
-            .with_context(|| format!("configuration file {}", path.display()))?;
-        if configuration.intruders().is_empty() {
-            return Err(Error::invalid(
-                "intruder",
-                "the configuration has no `[[intruder]]` tables (each needs x, y and radius)",
-            ))
-            .with_context(|| format!("configuration file {}", path.display()));
-        }
+        let configuration = configuration_of(&file, path, point.disk_radius())?;
+        Ok(Resolved::new(point, options, configuration)?)
+    }
+}
+
+/// The geometry of the configuration file `file` read from `path`, as the force-based commands require it: a box
+/// and at least one intruder, validated for small disks of radius `small_disk_radius`.
+///
+/// # Errors
+/// No `box_side` and no intruders, no intruders, or an invalid geometry (the message names the file).
+pub fn configuration_of(
+    file: &ConfigFile,
+    path: &Path,
+    small_disk_radius: f64,
+) -> anyhow::Result<Configuration> {
+    let configuration = file
+        .configuration(small_disk_radius)?
+        .ok_or_else(|| {
+            Error::invalid(
+                "box_side",
+                "the configuration file has no `box_side` and no `[[intruder]]` tables",
+            )
+        })
+        .with_context(|| format!("configuration file {}", path.display()))?;
+    if configuration.intruders().is_empty() {
+        return Err(Error::invalid(
+            "intruder",
+            "the configuration has no `[[intruder]]` tables (each needs x, y and radius)",
+        ))
+        .with_context(|| format!("configuration file {}", path.display()));
+    }
+    Ok(configuration)
+}
+
+impl Resolved {
+    /// Build the driven fluid of `point` and `options` and tabulate `p_f` for the box of `configuration`: what
+    /// [`ModelFlags::resolve`] does once the file and flags are read (the entry point for a configuration held in
+    /// memory, as in the Python bindings).
+    ///
+    /// # Errors
+    /// An unstable state point, or a cutoff `r*` that does not fit the box.
+    pub fn new(
+        point: StatePoint,
+        options: ModelOptions,
+        configuration: Configuration,
+    ) -> crate::Result<Self> {
         let fluid = DrivenFluid::new(&point, &options)?;
         let table = PressureTable::new(&fluid, configuration.box_side())?;
         let mut warnings = point.warnings();
@@ -150,9 +180,7 @@ impl ModelFlags {
             warnings,
         })
     }
-}
 
-impl Resolved {
     /// `#` header lines: state point, model, box, cutoff, conventions, warnings.
     pub fn header_lines(&self, source: &Path) -> Vec<String> {
         let mut lines = vec![

@@ -82,19 +82,57 @@ pub struct Args {
     pub replicas: Option<usize>,
 }
 
-/// What `run.json` holds.
+/// What `run.json` holds: everything needed to set up a run again or resume it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct RunDescription {
-    version: String,
-    command: String,
-    phi: f64,
-    alpha: f64,
-    radius: f64,
-    driving: Driving,
-    box_side: f64,
-    intruders: Vec<crate::geometry::Intruder>,
-    settings: MdSettings,
-    replicas: usize,
+pub struct RunDescription {
+    /// Version of the program that started the run.
+    pub version: String,
+    /// The command line that started it (a label).
+    pub command: String,
+    /// Packing fraction over the free area.
+    pub phi: f64,
+    /// Restitution coefficient.
+    pub alpha: f64,
+    /// Small-disk radius (r).
+    pub radius: f64,
+    /// The driving as given.
+    pub driving: Driving,
+    /// Box side L (r).
+    pub box_side: f64,
+    /// The intruders.
+    pub intruders: Vec<crate::geometry::Intruder>,
+    /// The MD settings (`intervals`: the total to reach).
+    pub settings: MdSettings,
+    /// Independent replicas (seeds `seed`, `seed + 1`, ...).
+    pub replicas: usize,
+}
+
+impl RunDescription {
+    /// The state point of the run.
+    ///
+    /// # Errors
+    /// A value out of range (a hand-edited `run.json`).
+    pub fn state_point(&self) -> crate::Result<StatePoint> {
+        StatePoint::new(self.phi, self.alpha)
+            .and_then(|p| p.with_disk_radius(self.radius))
+            .and_then(|p| match self.driving {
+                Driving::Strength(xi) => p.with_driving_strength(xi),
+                Driving::Temperature(t) => p.with_temperature(t),
+            })
+    }
+
+    /// The box and intruders of the run.
+    ///
+    /// # Errors
+    /// An invalid geometry (a hand-edited `run.json`).
+    pub fn configuration(&self) -> crate::Result<Configuration> {
+        Configuration::new(self.box_side, self.intruders.clone(), self.radius)
+    }
+
+    /// The seed of replica `k`.
+    pub fn seed(&self, k: usize) -> u64 {
+        self.settings.seed + k as u64
+    }
 }
 
 /// Summary written to `summary.json`.
@@ -169,19 +207,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(p) => crate::io::config::in_file(e, p),
         None => e,
     };
-    let point = StatePoint::new(description.phi, description.alpha)
-        .and_then(|p| p.with_disk_radius(description.radius))
-        .and_then(|p| match description.driving {
-            Driving::Strength(xi) => p.with_driving_strength(xi),
-            Driving::Temperature(t) => p.with_temperature(t),
-        })
-        .map_err(in_run_file)?;
-    let geometry = Configuration::new(
-        description.box_side,
-        description.intruders.clone(),
-        description.radius,
-    )
-    .map_err(in_run_file)?;
+    let point = description.state_point().map_err(in_run_file)?;
+    let geometry = description.configuration().map_err(in_run_file)?;
     let mut description = description;
     if let Some(n) = args.intervals.filter(|_| !fresh) {
         description.settings.intervals = n;
@@ -197,21 +224,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => {
             let sims: Vec<Simulation> = (0..replicas)
                 .into_par_iter()
-                .map(|k| {
-                    Simulation::new(
-                        &point,
-                        &geometry,
-                        &description.settings,
-                        description.settings.seed + k as u64,
-                    )
-                })
-                .collect::<crate::Result<_>>()?;
-            if let Some(s) = sims.first() {
-                description
-                    .settings
-                    .check_budget(s.engine().disk_count())
-                    .map_err(flag_error)?;
-            }
+                .map(|k| start_replica(&description, k))
+                .collect::<anyhow::Result<_>>()?;
             let guard = RunFolderGuard::create(&args.out, args.force, "md", Some(digest))?;
             crate::io::checkpoint::save_json(&guard.dir().join("run.json"), &description)?;
             (guard, sims.into_iter().map(Some).collect::<Vec<_>>())
@@ -323,6 +337,22 @@ fn flag_error(e: crate::Error) -> crate::Error {
 
 fn describe(args: &Args) -> anyhow::Result<RunDescription> {
     let file = ConfigFile::load_optional(args.config.as_deref())?;
+    describe_from(&file, args.config.as_deref(), None, args)
+}
+
+/// The description of a new run as `md` without `--resume` makes it: the state keys, geometry and `[md]` of
+/// `file` (read from `path`, if any) with the flags of `args` applied (its `config` is not read), the reference
+/// pair if the file has no geometry; `geometry`, if given, replaces the file's. Every setting is checked (ranges
+/// named as the flags); the placement and the time budget are checked by [`start_replica`].
+///
+/// # Errors
+/// Out-of-range values or an invalid geometry, with the messages of `md`.
+pub fn describe_from(
+    file: &ConfigFile,
+    path: Option<&Path>,
+    geometry: Option<Configuration>,
+    args: &Args,
+) -> anyhow::Result<RunDescription> {
     let point = file.state_point(
         StateOverrides {
             phi: args.phi,
@@ -331,11 +361,14 @@ fn describe(args: &Args) -> anyhow::Result<RunDescription> {
         },
         (Some(0.66), Some(0.8)),
     )?;
-    let geometry = match file.configuration(point.disk_radius())? {
+    let geometry = match geometry {
         Some(g) => g,
-        None => Configuration::reference_pair(200.0, 10.0, 30.0)?,
+        None => match file.configuration(point.disk_radius())? {
+            Some(g) => g,
+            None => Configuration::reference_pair(200.0, 10.0, 30.0)?,
+        },
     };
-    if let Some(path) = &args.config {
+    if let Some(path) = path {
         file.md
             .validate()
             .map_err(|e| crate::io::config::in_file(e, path))?;
@@ -400,7 +433,7 @@ fn run_replica(
 ) -> anyhow::Result<ReplicaOutcome> {
     std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
     let checkpoint = dir.join("checkpoint.json");
-    let seed = description.settings.seed + k as u64;
+    let seed = description.seed(k);
     let mut sim = match sim {
         Some(s) => s,
         None if checkpoint.exists() => Simulation::load_checkpoint_expecting(
@@ -420,22 +453,7 @@ fn run_replica(
     let csv_path = dir.join("intervals.csv");
     let csv_error = |e: std::io::Error| crate::Error::io(&csv_path, e);
     // Rewrite the CSV from the records in the state (rows written after the last checkpoint are re-run).
-    let mut head = format!(
-        "# grancasimir {} md, seed {seed}\n# phi = {} (free area), alpha = {}, L = {}, N = {}, tau = {} collisions \
-         per disk; forces on the intruders in T_0/r, pressure in T_0/r^2, time in r sqrt(m/T_0)\n{}\n",
-        env!("CARGO_PKG_VERSION"),
-        description.phi,
-        description.alpha,
-        description.box_side,
-        sim.engine().disk_count(),
-        description.settings.tau,
-        IntervalRecord::csv_header(sim.intruder_names())
-    );
-    for r in sim.records() {
-        head.push_str(&r.csv_row());
-        head.push('\n');
-    }
-    crate::io::folder::write_result(&csv_path, &head)?;
+    crate::io::folder::write_result(&csv_path, &intervals_csv(description, &sim, seed))?;
     let mut csv = std::io::BufWriter::new(
         std::fs::OpenOptions::new()
             .append(true)
@@ -479,6 +497,134 @@ fn run_replica(
         forces: sim.records().iter().map(|r| r.force.clone()).collect(),
         names: sim.intruder_names().to_vec(),
     })
+}
+
+/// The text of `intervals.csv` for the intervals `sim` (seed `seed`) has measured: header lines and one row each.
+fn intervals_csv(description: &RunDescription, sim: &Simulation, seed: u64) -> String {
+    let mut text = format!(
+        "# grancasimir {} md, seed {seed}\n# phi = {} (free area), alpha = {}, L = {}, N = {}, tau = {} collisions \
+         per disk; forces on the intruders in T_0/r, pressure in T_0/r^2, time in r sqrt(m/T_0)\n{}\n",
+        env!("CARGO_PKG_VERSION"),
+        description.phi,
+        description.alpha,
+        description.box_side,
+        sim.engine().disk_count(),
+        description.settings.tau,
+        IntervalRecord::csv_header(sim.intruder_names())
+    );
+    for r in sim.records() {
+        text.push_str(&r.csv_row());
+        text.push('\n');
+    }
+    text
+}
+
+/// Replica `k` of a new run of `description`, set up as `md` sets it up (the same seed gives the same
+/// trajectory), after the checks of the placement and the time budget.
+///
+/// # Errors
+/// An invalid state point or geometry, an impossible placement, a run over the budget.
+pub fn start_replica(description: &RunDescription, k: usize) -> anyhow::Result<Simulation> {
+    let point = description.state_point()?;
+    let geometry = description.configuration()?;
+    let sim = Simulation::new(
+        &point,
+        &geometry,
+        &description.settings,
+        description.seed(k),
+    )?;
+    description
+        .settings
+        .check_budget(sim.engine().disk_count())
+        .map_err(flag_error)?;
+    Ok(sim)
+}
+
+/// Write `sim`, the single replica of the run `description`, as the run folder `dir` that `md --resume DIR`
+/// continues: `run.json`, the folder's marker, `intervals.csv` and `checkpoint.json` (verified, at an interval
+/// boundary). A missing `dir` is created; an existing one must be a run folder of the same run (same settings
+/// digest), whose checkpoint is then replaced. Returns the folder.
+///
+/// # Errors
+/// A run of several replicas, a foreign folder or one of another run, or a file that cannot be written.
+pub fn save_run_folder(
+    dir: &Path,
+    description: &RunDescription,
+    sim: &Simulation,
+) -> anyhow::Result<PathBuf> {
+    if description.replicas != 1 {
+        return Err(crate::Error::out_of_range(
+            "replicas",
+            description.replicas as f64,
+            "replicas = 1 (one simulation per run folder)",
+        )
+        .into());
+    }
+    let digest = description_digest(description);
+    let guard = if std::fs::symlink_metadata(dir).is_ok() {
+        if crate::io::folder::read_marker(dir)?.is_none() {
+            return Err(crate::Error::ForeignFolder {
+                path: dir.to_path_buf(),
+                reason: format!(
+                    "it has no {} marker, so grancasimir did not write it",
+                    crate::io::folder::MARKER
+                ),
+            }
+            .into());
+        }
+        RunFolderGuard::resume(dir, "md", digest, &dir.join("run.json"))?
+    } else {
+        RunFolderGuard::create(dir, false, "md", Some(digest))?
+    };
+    let mut description = description.clone();
+    description.settings.intervals = description.settings.intervals.max(sim.records().len());
+    crate::io::checkpoint::save_json(&guard.dir().join("run.json"), &description)?;
+    let text = intervals_csv(&description, sim, description.seed(0));
+    crate::io::folder::write_result(&guard.dir().join("intervals.csv"), &text)?;
+    sim.save_checkpoint(&guard.dir().join("checkpoint.json"))?;
+    Ok(guard.finish()?)
+}
+
+/// Read the run folder `dir` as `md --resume DIR` does: its `run.json` and the checkpoint of replica `k`,
+/// checked against the folder's settings.
+///
+/// # Errors
+/// Not a run folder, an invalid `run.json`, a missing, damaged or foreign checkpoint.
+pub fn load_run_folder(dir: &Path, k: usize) -> anyhow::Result<(RunDescription, Simulation)> {
+    let path = dir.join("run.json");
+    let description: RunDescription =
+        crate::io::checkpoint::load_json(&path).with_context(|| {
+            format!(
+                "cannot resume from {}: is it an `md` run folder?",
+                dir.display()
+            )
+        })?;
+    let in_run_file = |e: crate::Error| crate::io::config::in_file(e, &path);
+    description.settings.validate().map_err(in_run_file)?;
+    if k >= description.replicas {
+        return Err(crate::Error::out_of_range(
+            "replica",
+            k as f64,
+            format!(
+                "0 <= replica < {} (the run's replicas)",
+                description.replicas
+            ),
+        )
+        .into());
+    }
+    let point = description.state_point().map_err(in_run_file)?;
+    let geometry = description.configuration().map_err(in_run_file)?;
+    let checkpoint = replica_dir(dir, description.replicas, k).join("checkpoint.json");
+    let sim = Simulation::load_checkpoint_expecting(
+        &checkpoint,
+        Simulation::settings_digest_of(
+            &point,
+            &geometry,
+            &description.settings,
+            description.seed(k),
+        ),
+    )?;
+    Ok((description, sim))
 }
 
 /// What one replica hands back.

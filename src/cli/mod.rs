@@ -73,3 +73,21 @@ pub fn print_warnings(warnings: &[String]) {
         eprintln!("warning: {w}");
     }
 }
+
+/// The error and its causes, `: `-separated, leaving out a cause whose text the message already contains
+/// (the crate's own errors name their source in their message, as `I/O error on PATH: SOURCE`): what the binary
+/// prints after `error: `.
+pub fn error_chain(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.contains(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
+}

@@ -69,13 +69,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let resolved = args.flags.resolve(&args.config)?;
     crate::cli::print_warnings(&resolved.warnings);
     let configuration = &resolved.configuration;
-    let target = configuration.index_of(&args.target).with_context(|| {
-        format!(
-            "--target {}: no intruder of that name (the configuration has {})",
-            args.target,
-            names(configuration)
-        )
-    })?;
+    let target = intruder_index(configuration, "--target", &args.target)?;
     let mut header = resolved.header_lines(&args.config);
     for line in &header[1..] {
         println!("{line}");
@@ -100,12 +94,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         }
         Some(name) => {
-            let moved = configuration.index_of(name).with_context(|| {
-                format!(
-                    "--sweep-x {name}: no intruder of that name (the configuration has {})",
-                    names(configuration)
-                )
-            })?;
+            let moved = intruder_index(configuration, "--sweep-x", name)?;
             let (from, to) = (args.from.unwrap_or_default(), args.to.unwrap_or_default());
             if args.points < 2 {
                 anyhow::bail!(
@@ -175,6 +164,23 @@ fn term_row(term: &str, f: [f64; 2]) -> Vec<String> {
         f[1].to_string(),
         f[0].hypot(f[1]).to_string(),
     ]
+}
+
+/// The index of the intruder named `name`, given as `flag` (`--target`, `--sweep-x`).
+///
+/// # Errors
+/// No intruder of that name (the message lists the names of the configuration).
+pub fn intruder_index(
+    configuration: &crate::Configuration,
+    flag: &str,
+    name: &str,
+) -> anyhow::Result<usize> {
+    configuration.index_of(name).with_context(|| {
+        format!(
+            "{flag} {name}: no intruder of that name (the configuration has {})",
+            names(configuration)
+        )
+    })
 }
 
 fn names(configuration: &crate::Configuration) -> String {

@@ -65,15 +65,24 @@ pub fn wavenumbers(args: &Args, config: &ConfigFile) -> crate::Result<Vec<f64>> 
             args.points.or(config.points).unwrap_or(DEFAULT_POINTS),
         )?
     };
+    check_wavenumbers(&ks)?;
+    Ok(ks)
+}
+
+/// Check a list of wavenumbers as `structure` does: at least one, each positive, finite and at most 1e6 (1/r).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for an empty list, [`Error::OutOfRange`] naming the first bad `k`.
+pub fn check_wavenumbers(ks: &[f64]) -> crate::Result<()> {
     if ks.is_empty() {
         return Err(Error::invalid("k", "no wavenumbers given"));
     }
-    for &k in &ks {
+    for &k in ks {
         if !(k.is_finite() && k > 0.0 && k <= 1e6) {
             return Err(Error::out_of_range("k", k, "k > 0 and k <= 1e6 (in 1/r)"));
         }
     }
-    Ok(ks)
+    Ok(())
 }
 
 /// One CSV row: `k, s_nn, s_nt, s_tt, s_par, s_perp, g, g_ex`.
