@@ -26,6 +26,7 @@ use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 // ------------------------------------------------------------------------------------------------ errors
 
@@ -719,7 +720,8 @@ fn resolve(
 #[pyclass(name = "Forces", module = "grancasimir", frozen)]
 struct PyForces {
     forces: Vec<IntruderForce>,
-    pair_force: Option<f64>,
+    /// For two intruders: what F_AB is computed from, when first asked for.
+    pair: Option<PairSource>,
     point: StatePoint,
     options: ModelOptions,
     cutoff_length: f64,
@@ -760,8 +762,11 @@ impl PyForces {
     }
     /// SSW12's scalar pair force F_AB (T_0/r; > 0 repulsion) for two intruders, else None.
     #[getter]
-    fn pair_force(&self) -> Option<f64> {
-        self.pair_force
+    fn pair_force(&self, py: Python<'_>) -> PyResult<Option<f64>> {
+        self.pair
+            .as_ref()
+            .map(|p| py.detach(|| p.value()).map_err(lib_err))
+            .transpose()
     }
     /// Packing fraction phi.
     #[getter]
@@ -804,9 +809,10 @@ impl PyForces {
             .iter()
             .map(|f| format!("{}: ({:+.7}, {:+.7})", f.name, f.force[0], f.force[1]))
             .collect();
-        let pair = self
-            .pair_force
-            .map_or_else(String::new, |p| format!(", F_AB = {p:+.7}"));
+        let pair = match self.pair.as_ref().map(PairSource::value) {
+            Some(Ok(p)) => format!(", F_AB = {p:+.7}"),
+            _ => String::new(),
+        };
         format!(
             "Forces(phi={:?}, alpha={:?}, geometry={:?}, [{}]{pair} T_0/r)",
             self.point.packing_fraction(),
@@ -817,17 +823,35 @@ impl PyForces {
     }
 }
 
-/// The forces of `configuration` from a table, and F_AB for a pair.
+/// The table and pair of a two-intruder result: F_AB ([`casimir::pair_force`]) is computed on first access only,
+/// so that `forces()` costs what the library's forces cost.
+struct PairSource {
+    table: Arc<PressureTable>,
+    configuration: Configuration,
+    value: OnceLock<f64>,
+}
+
+impl PairSource {
+    fn value(&self) -> grancasimir::Result<f64> {
+        if let Some(v) = self.value.get() {
+            return Ok(*v);
+        }
+        let v = casimir::pair_force(&self.table, &self.configuration)?;
+        Ok(*self.value.get_or_init(|| v))
+    }
+}
+
+/// The forces on every intruder of `configuration` from a table, with the pair source for two intruders.
 fn forces_from(
-    table: &PressureTable,
+    table: &Arc<PressureTable>,
     configuration: &Configuration,
-) -> grancasimir::Result<(Vec<IntruderForce>, Option<f64>)> {
+) -> grancasimir::Result<(Vec<IntruderForce>, Option<PairSource>)> {
     let forces = table.forces(configuration)?;
-    let pair = if forces.len() == 2 {
-        Some(casimir::pair_force(table, configuration)?)
-    } else {
-        None
-    };
+    let pair = (forces.len() == 2).then(|| PairSource {
+        table: Arc::clone(table),
+        configuration: configuration.clone(),
+        value: OnceLock::new(),
+    });
     Ok((forces, pair))
 }
 
@@ -851,18 +875,24 @@ fn forces(
     model: Option<PyModel>,
     geometry: Option<&str>,
 ) -> PyResult<PyForces> {
-    let (resolved, (forces, pair_force)) = py.detach(|| -> PyResult<_> {
-        let resolved = resolve(config, phi, alpha, temperature, model, geometry)?;
-        let result = forces_from(&resolved.table, &resolved.configuration).map_err(lib_err)?;
-        Ok((resolved, result))
-    })?;
-    Ok(PyForces {
-        forces,
-        pair_force,
-        point: resolved.point,
-        options: resolved.options,
-        cutoff_length: resolved.cutoff_length,
-        warnings: resolved.warnings,
+    py.detach(|| {
+        let Resolved {
+            point,
+            options,
+            configuration,
+            table,
+            warnings,
+            cutoff_length,
+        } = resolve(config, phi, alpha, temperature, model, geometry)?;
+        let (forces, pair) = forces_from(&Arc::new(table), &configuration).map_err(lib_err)?;
+        Ok(PyForces {
+            forces,
+            pair,
+            point,
+            options,
+            cutoff_length,
+            warnings,
+        })
     })
 }
 
@@ -974,7 +1004,7 @@ fn sign_change_packing_fraction(
 ///               geometry=None)
 #[pyclass(name = "PressureTable", module = "grancasimir", frozen)]
 struct PyPressureTable {
-    table: PressureTable,
+    table: Arc<PressureTable>,
     point: StatePoint,
     options: ModelOptions,
     cutoff_length: f64,
@@ -1013,7 +1043,7 @@ impl PyPressureTable {
             })
             .map_err(lib_err)?;
         Ok(PyPressureTable {
-            table,
+            table: Arc::new(table),
             point,
             options,
             cutoff_length,
@@ -1021,14 +1051,14 @@ impl PyPressureTable {
     }
     /// The force on every intruder of `config` (whose box side must be the table's), as forces().
     fn forces(&self, py: Python<'_>, config: &PyConfiguration) -> PyResult<PyForces> {
-        let (forces, pair_force) = py
+        let (forces, pair) = py
             .detach(|| forces_from(&self.table, &config.configuration))
             .map_err(lib_err)?;
         let mut warnings = self.point.warnings();
         warnings.extend(config.configuration.warnings().iter().cloned());
         Ok(PyForces {
             forces,
-            pair_force,
+            pair,
             point: self.point,
             options: self.options,
             cutoff_length: self.cutoff_length,
