@@ -374,8 +374,6 @@ fn structure_default_alpha() -> f64 {
 /// The homogeneous driven state of one state point (docs/theory.md sections 2-5, the table of
 /// `grancasimir state`), as a dict of floats.
 ///
-/// state(phi, alpha=0.8, *, xi=None, temperature=None, radius=None, model=None) -> dict
-///
 /// `phi` may also be a StatePoint (then alpha, xi, temperature and radius are not used). Keys (reduced units,
 /// energies in the temperature unit T): packing_fraction, restitution, number_density (1/r^2), contact_value,
 /// collision_density_exponent, temperature (T_0), driving_strength (xi), collision_frequency (omega,
@@ -440,8 +438,6 @@ fn state<'py>(
 
 /// Structure factors and the pressure integrand of the driven fluid at the wavenumbers `k` (docs/theory.md
 /// sections 4-5), the columns of `grancasimir structure`, as a dict of numpy arrays.
-///
-/// structure(phi, alpha=0.8, k, *, xi=None, temperature=None, radius=None, model=None) -> dict
 ///
 /// k: wavenumbers in 1/r (array-like, each 0 < k <= 1e6; default: 200 points log-spaced over 1e-3..10, as the
 /// command line). Keys: k; s_nn (1/r^2, raw: divide by n for S_nn/n);
@@ -857,8 +853,6 @@ fn forces_from(
 
 /// The force on every intruder of `config` (as `grancasimir force FILE`).
 ///
-/// forces(config, phi=None, alpha=None, *, temperature=None, model=None, geometry=None) -> Forces
-///
 /// phi, alpha, temperature (T_0, default 1) override the keys of a configuration read from a file (both phi and
 /// alpha are required otherwise); model replaces the file's [model] (the defaults if neither); geometry ("normal",
 /// "frames" or "axis") replaces the rule. Forces in T_0/r, on each intruder along +x/+y; Forces.pair_force is
@@ -899,8 +893,6 @@ fn forces(
 /// SSW12's pair force F_AB = -(f_A . e_AB) of a two-intruder configuration (T_0/r; F_AB > 0 repulsion, < 0
 /// attraction).
 ///
-/// pair_force(config, phi=None, alpha=None, *, temperature=None, model=None, geometry=None) -> float
-///
 /// Arguments as forces(). The paper's reference value: pair_force(Configuration.reference_pair(), 0.66, 0.8,
 /// geometry="axis") = -0.0385.
 #[pyfunction]
@@ -922,8 +914,6 @@ fn pair_force(
 
 /// The force on a target intruder against the vector sum of its pair forces, each pair computed alone in the same
 /// box (SSW12 Fig. 3; as `grancasimir nonadditivity FILE --target NAME`).
-///
-/// nonadditivity(config, target, phi=None, alpha=None, *, temperature=None, model=None, geometry=None) -> dict
 ///
 /// Keys: target (name), full ((2,) force on the target in the full configuration, T_0/r), pairs (dict partner ->
 /// (2,) force with that partner alone), pair_sum ((2,)), deviation (e = |pair_sum - full| / |first pair force|).
@@ -964,9 +954,6 @@ fn nonadditivity<'py>(
 
 /// The packing fraction phi_c in [lower, upper] where the pair force F_AB of a two-intruder configuration changes
 /// sign (docs/theory.md 7.4-7.5; Brent's method to `tolerance` in phi; T_0 = 1).
-///
-/// sign_change_packing_fraction(config, alpha, *, model=None, geometry=None, lower=0.3, upper=0.7,
-///                              tolerance=1e-5) -> float
 ///
 /// ValueError if F_AB has no sign change in the bracket (e.g. alpha = 0.9 for the reference pair). The reference
 /// pair under the paper's rule: sign_change_packing_fraction(Configuration.reference_pair(), 0.8,
@@ -1162,10 +1149,6 @@ fn grid_argument(grid: (i64, i64)) -> PyResult<phase::GridSize> {
 /// `grancasimir phase`): F_AB on a grid of one plane of (phi, D_AB, alpha) with the third fixed, and the interface
 /// F_AB = 0 located by Brent's method between grid nodes.
 ///
-/// phase_slice(plane="phi-alpha", fixed=None, *, grid=(60, 60), phi_range=None, d_range=None, alpha_range=None,
-///             rows=None, others=None, surface=False, box_side=200.0, radius=10.0, tolerance=1e-6,
-///             quadrature="sweep", model=None, geometry=None) -> dict
-///
 /// plane: "phi-alpha" (x = phi, y = alpha, D_AB fixed, default 30), "phi-d" (alpha fixed, default 0.8) or
 /// "d-alpha" (phi fixed, default 0.54); fixed: the value of the fixed parameter, or "NAME=VALUE"; ranges (a, b)
 /// default to phi 0.10..0.68, D_AB 25..100 r, alpha 0.55..0.98; rows: extra y values inserted exactly into the
@@ -1281,10 +1264,6 @@ fn switch_flags(options: &ModelOptions) -> ModelSwitchFlags {
 /// The force on a test intruder at each node of a grid around the fixed intruders of `config` (SSW12 Fig. 5; as
 /// `grancasimir field`), with overdamped trajectories, equilibrium points and their kind, the attractive
 /// subdomains and the force at named points (the form of SSW12 Table 1).
-///
-/// force_field(config=None, phi=None, alpha=None, *, temperature=None, model=None, geometry=None,
-///             test_radius=10.0, exclusion_factor=1.5, grid=(100, 100), window=None, trajectories="grid",
-///             seeds=9, ring_radius=None, ring_count=48, starts=None, points=None, ode_tolerance=1e-6) -> dict
 ///
 /// config defaults to data/configs/square.toml; phi, alpha, temperature, model, geometry as forces(). Points closer
 /// (centre to centre) than exclusion_factor (R_fixed + R_test) to a fixed intruder are excluded. window: (x0, x1,

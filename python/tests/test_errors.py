@@ -58,6 +58,8 @@ def test_geometry_errors_name_the_intruders():
         gc.Configuration(-3.0, [])
     with pytest.raises(ValueError, match="`intruders`: item 0"):
         gc.Configuration(100.0, [(1.0, 2.0)])
+    with pytest.raises(ValueError, match="the field needs at least one fixed intruder"):
+        gc.force_field(gc.Configuration(100.0, []), 0.3, 0.8)
     with pytest.raises(ValueError, match="the pair force F_AB needs exactly two intruders"):
         gc.pair_force(gc.Configuration.from_toml("data/configs/square.toml"))
 

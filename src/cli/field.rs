@@ -251,11 +251,18 @@ pub fn execute(args: &Args) -> anyhow::Result<FieldOutput> {
 /// memory, as in the Python bindings.
 ///
 /// # Errors
-/// As [`execute`].
+/// As [`execute`]; a configuration without intruders (which a configuration file cannot give).
 pub fn execute_with(
     args: &Args,
     resolved: &crate::cli::force::Resolved,
 ) -> anyhow::Result<FieldOutput> {
+    if resolved.configuration.intruders().is_empty() {
+        return Err(Error::invalid(
+            "intruder",
+            "the configuration has no intruders: the field needs at least one fixed intruder",
+        )
+        .into());
+    }
     if !(args.test_radius > 0.0 && args.test_radius.is_finite()) {
         return Err(Error::out_of_range("test-radius", args.test_radius, "(0, inf)").into());
     }
