@@ -87,19 +87,25 @@ pub fn wavenumbers(args: &Args, config: &ConfigFile) -> crate::Result<Vec<f64>> 
         (Some(path), true) => crate::io::config::in_file(e, path),
         _ => e,
     };
+    check_wavenumbers(&ks, name).map_err(in_file)?;
+    Ok(ks)
+}
+
+/// Check a list of wavenumbers as `structure` does: at least one, each positive, finite and at most 1e6 (1/r);
+/// errors name the list as `name` (`--k`, or the file's key `k`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for an empty list, [`Error::OutOfRange`] naming the first bad `k`.
+pub fn check_wavenumbers(ks: &[f64], name: &str) -> crate::Result<()> {
     if ks.is_empty() {
-        return Err(in_file(Error::invalid(name, "no wavenumbers given")));
+        return Err(Error::invalid(name, "no wavenumbers given"));
     }
-    for &k in &ks {
+    for &k in ks {
         if !(k.is_finite() && k > 0.0 && k <= 1e6) {
-            return Err(in_file(Error::out_of_range(
-                name,
-                k,
-                "k > 0 and k <= 1e6 (in 1/r)",
-            )));
+            return Err(Error::out_of_range(name, k, "k > 0 and k <= 1e6 (in 1/r)"));
         }
     }
-    Ok(ks)
+    Ok(())
 }
 
 /// One CSV row: `k, s_nn, s_nt, s_tt, s_par, s_perp, g, g_ex`.
