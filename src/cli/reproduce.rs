@@ -1140,13 +1140,20 @@ fn figure_4e(layout: &Layout, res: &Resolution, out: &mut ReproduceOutput) -> an
         }
         panels.push(
             Panel::new(
-                format!("(e) force on the end of a chain of n, L = {box_side} r"),
+                format!(
+                    "(e{}) force on the end of a chain of n, L = {box_side} r",
+                    if panels.is_empty() { "" } else { ", inset" }
+                ),
                 "number of intruders n",
                 "-f_x on end intruder A / (0.01 T_0/r)",
             )
             .with_legend(LegendPosition::UpperLeft)
             .with_series(Series::new("Eq. (2), full chain", full, 0).with_point_markers())
-            .with_series(Series::new("pairwise sum", sum, 1).dashed()),
+            .with_series(
+                Series::new("pairwise sum", sum, 1)
+                    .dashed()
+                    .with_point_markers(),
+            ),
         );
     }
     let csv = layout.data.join("fig4e-chain.csv");
@@ -1680,7 +1687,10 @@ pub fn summary_markdown(output: &ReproduceOutput, seconds: f64, quick: bool) -> 
          vertical strips overlap (the triple on the y axis is then exactly the vector sum, and a test intruder feels \
          a force along x or y or none); under `normal` and `frames` forces point in every direction.\n\
          * SSW12 give neither the square of Fig. 5 nor the points A-D of Table 1: ours are data/configs/square.toml \
-         and the default points of `field`, so only the pattern of Table 1 compares.\n",
+         and the default points of `field`, so only the pattern of Table 1 compares.\n\
+         * Figs. 1b, 2a and 3a-b carry our recorded MD (read from data/validation, never simulated here; F T_0/T_s \
+         with one standard error; the runs in fig1b-md.csv, fig2a-md.csv and fig3ab-md.csv, docs/figures.md), Table 1 \
+         its MD rows (data/validation/geometry-0.24).\n",
     );
     if !output.missing.is_empty() {
         text.push_str("\nNot produced:\n");

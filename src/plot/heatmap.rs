@@ -152,18 +152,54 @@ pub(crate) type MapChart<'a, DB> = ChartContext<
 /// The legend box of the map figures (upper right, white background).
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut MapChart<'a, DB>,
+    overlays: &[Overlay],
 ) -> std::result::Result<(), Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
+    let (x, y) = (chart.x_range(), chart.y_range());
+    let position = legend_corner(overlays, (x.start, x.end), (y.start, y.end));
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
         .draw()?;
     Ok(())
+}
+
+/// The corner of the frame `x` by `y` whose box (the outer 40 % in x and 25 % in y) holds the fewest overlay
+/// points, so that the legend covers as little of the curves as it can; upper right on a tie.
+pub(crate) fn legend_corner(
+    overlays: &[Overlay],
+    x: (f64, f64),
+    y: (f64, f64),
+) -> SeriesLabelPosition {
+    let fraction = |v: f64, (lo, hi): (f64, f64)| (v - lo) / (hi - lo);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let count = |right: bool, upper: bool| {
+        overlays
+            .iter()
+            .flat_map(|o| o.points.iter())
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .filter(|p| {
+                let (fx, fy) = (fraction(p.0, x), fraction(p.1, y));
+                let in_x = if right { fx >= 0.6 } else { fx <= 0.4 };
+                let in_y = if upper { fy >= 0.75 } else { fy <= 0.25 };
+                in_x && in_y
+            })
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, upper)| count(right, upper))
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
 }
 
 /// A vertical colour bar over `range` in `area`: `colour_of(value)` fills it, `labels` ticks formatted by
@@ -253,7 +289,7 @@ where
     }
     chart.draw_series(cells)?;
     if draw_overlays(&mut chart, &fig.overlays)? {
-        draw_legend(&mut chart)?;
+        draw_legend(&mut chart, &fig.overlays)?;
     }
     draw_colourbar(
         &bar,
@@ -276,6 +312,28 @@ pub fn draw_heatmap(path: &Path, fig: &HeatmapFigure<'_>) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_legend_goes_to_the_emptiest_corner() {
+        let line = |points: Vec<(f64, f64)>| Overlay {
+            points,
+            label: "interface".into(),
+            dashed: false,
+            colour: BLACK,
+        };
+        // A curve through the upper right corner only: the legend moves to the upper left.
+        let upper_right = [line(vec![(0.9, 0.95), (0.95, 0.9), (0.99, 0.99)])];
+        assert_eq!(
+            legend_corner(&upper_right, (0.0, 1.0), (0.0, 1.0)),
+            SeriesLabelPosition::UpperLeft
+        );
+        // Nothing anywhere: upper right.
+        assert_eq!(
+            legend_corner(&[], (0.0, 1.0), (0.0, 1.0)),
+            SeriesLabelPosition::UpperRight
+        );
+    }
+
     use super::*;
 
     #[test]

@@ -57,6 +57,8 @@ pub enum Stroke {
     SolidWithMarkers,
     /// A dashed line.
     Dashed,
+    /// A dashed line with a marker at each point.
+    DashedWithMarkers,
     /// Markers without error bars.
     Markers,
     /// Markers with error bars.
@@ -141,6 +143,7 @@ impl Series {
         match (self.markers, self.errors.is_some(), self.dashed) {
             (true, true, _) => Stroke::MarkersWithErrors,
             (true, false, _) => Stroke::Markers,
+            (false, _, true) if self.dotted_line => Stroke::DashedWithMarkers,
             (false, _, true) => Stroke::Dashed,
             (false, _, false) if self.dotted_line => Stroke::SolidWithMarkers,
             (false, _, false) => Stroke::Solid,
@@ -517,6 +520,11 @@ macro_rules! draw_chart {
                         .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
                         .map_err(|e| e.to_string())?
                 } else if series.dashed {
+                    if series.dotted_line {
+                        chart
+                            .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                            .map_err(|e| e.to_string())?;
+                    }
                     chart
                         .draw_series(DashedLineSeries::new(points.clone(), 8, 5, style))
                         .map_err(|e| e.to_string())?
@@ -546,8 +554,8 @@ macro_rules! draw_chart {
                                     1,
                                 ),
                                 Stroke::Markers => ([vec![], vec![], vec![]], 1),
-                                Stroke::Dashed => {
-                                    ([vec![(0, 0), (7, 0)], vec![(12, 0), (19, 0)], vec![]], 2)
+                                Stroke::Dashed | Stroke::DashedWithMarkers => {
+                                    ([vec![(0, 0), (7, 0)], vec![(15, 0), (22, 0)], vec![]], 2)
                                 }
                                 Stroke::Solid | Stroke::SolidWithMarkers => {
                                     ([vec![(0, 0), (22, 0)], vec![], vec![]], 2)
@@ -555,7 +563,10 @@ macro_rules! draw_chart {
                             };
                             let marker = matches!(
                                 stroke,
-                                Stroke::Markers | Stroke::MarkersWithErrors | Stroke::SolidWithMarkers
+                                Stroke::Markers
+                                    | Stroke::MarkersWithErrors
+                                    | Stroke::SolidWithMarkers
+                                    | Stroke::DashedWithMarkers
                             );
                             let line = ShapeStyle::from(&color).stroke_width(width);
                             let [p0, p1, p2] = paths;

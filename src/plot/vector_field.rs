@@ -282,7 +282,7 @@ where
         }
     }
     if labelled {
-        draw_legend(&mut chart)?;
+        draw_legend(&mut chart, &fig.lines)?;
     }
     // Colour bar for log10 |F|.
     draw_colourbar(

@@ -47,6 +47,7 @@ fn legends_list_what_is_drawn_and_md_points_carry_error_bars() {
                 let expected = match (series.markers, series.errors.is_some(), series.dashed) {
                     (true, true, _) => Stroke::MarkersWithErrors,
                     (true, false, _) => Stroke::Markers,
+                    (false, _, true) if series.dotted_line => Stroke::DashedWithMarkers,
                     (false, _, true) => Stroke::Dashed,
                     _ if series.dotted_line => Stroke::SolidWithMarkers,
                     _ => Stroke::Solid,
