@@ -31,7 +31,7 @@ def cli_message(cli, *args):
         (lambda: gc.Simulation(phi=0.3, intervals=0), ["md", "--phi", "0.3", "--intervals", "0", "--out",
                                                       "/nonexistent/never"], ["`--intervals` = 0"]),
         (lambda: gc.force_field(None, 0.24, test_radius=-1.0), ["field", "--phi", "0.24", "--test-radius=-1"],
-         ["`test-radius` = -1"]),
+         ["`--test-radius` = -1"]),
         (lambda: gc.phase_slice(tolerance=0.0), ["phase", "--tolerance", "0"], ["`--tolerance` = 0"]),
         (lambda: gc.phase_slice("phi-d", d_range=(30.0, 190.0), grid=(3, 3)),
          ["phase", "--plane", "phi-d", "--d-range", "30,190", "--grid", "3x3"], ["`--d-range` = 190", "[2R + 2"]),

@@ -277,16 +277,31 @@ pub fn execute_with(
         )
         .into());
     }
-    if !(args.test_radius > 0.0 && args.test_radius.is_finite()) {
-        return Err(Error::out_of_range("test-radius", args.test_radius, "(0, inf)").into());
+    // The test intruder must fit the box with its own images (L > 2 R_t + 2 r, r = 1).
+    let fits = 0.5 * resolved.configuration.box_side() - 1.0;
+    if !(args.test_radius > 0.0 && args.test_radius < fits) {
+        return Err(Error::out_of_range(
+            "--test-radius",
+            args.test_radius,
+            format!("0 < test-radius < L/2 - r = {fits} (the test intruder fits the box with its images)"),
+        )
+        .into());
     }
-    if !(args.exclusion_factor >= 0.5 && args.exclusion_factor.is_finite()) {
-        return Err(
-            Error::out_of_range("exclusion-factor", args.exclusion_factor, "[0.5, inf)").into(),
-        );
+    if !(args.exclusion_factor >= 0.5 && args.exclusion_factor <= 1e3) {
+        return Err(Error::out_of_range(
+            "--exclusion-factor",
+            args.exclusion_factor,
+            "0.5 <= exclusion-factor <= 1000",
+        )
+        .into());
     }
     if args.ode_tolerance <= 0.0 || args.ode_tolerance > 1e-2 || args.ode_tolerance.is_nan() {
-        return Err(Error::out_of_range("ode-tolerance", args.ode_tolerance, "(0, 1e-2]").into());
+        return Err(Error::out_of_range(
+            "--ode-tolerance",
+            args.ode_tolerance,
+            "0 < ode-tolerance <= 1e-2",
+        )
+        .into());
     }
     // Checked whenever given, before the field is computed (also when the trajectories do not start on a ring).
     if let Some(radius) = args.ring_radius {

@@ -402,16 +402,79 @@ fn numeric_flags(dir: &Path) -> Vec<(Vec<String>, &'static str)> {
     let p = plan.to_str().unwrap().to_string();
     table.push((v(&["validate", "--plan", &p]), "--minutes"));
     table.push((v(&["validate", "--plan", &p]), "--target-error"));
+    // The theory commands, on small grids so that a valid value runs in a moment.
+    for f in ["--phi", "--alpha", "--temperature"] {
+        table.push((v(&["force", "data/configs/reference.toml"]), f));
+    }
+    for f in ["--phi", "--from", "--to"] {
+        table.push((
+            v(&[
+                "nonadditivity",
+                "data/configs/triple-x.toml",
+                "--points",
+                "3",
+            ]),
+            f,
+        ));
+    }
+    for f in ["--tolerance", "--box-side", "--radius"] {
+        table.push((v(&["phase", "--grid", "3x3", "--others"]), f));
+    }
+    for f in [
+        "--phi",
+        "--alpha",
+        "--temperature",
+        "--test-radius",
+        "--exclusion-factor",
+        "--ode-tolerance",
+        "--ring-radius",
+        "--seeds",
+    ] {
+        table.push((v(&["field", "--grid", "3x3", "--trajectories", "grid"]), f));
+    }
     table
 }
 
+/// Every numeric flag of the table with NaN, a huge value and a negative one, in turn (the property test below
+/// samples all seven special values at random): a usage error naming the flag or a tiny valid run, never a panic.
+#[test]
+fn every_numeric_flag_refuses_nan_huge_and_negative_values_by_name() {
+    let dir = scratch("flags-all");
+    let table = numeric_flags(&dir);
+    for (args, flag) in &table {
+        for value in ["nan", "1e308", "-1"] {
+            let out = dir.join("out");
+            let _ = std::fs::remove_dir_all(&out);
+            let mut a: Vec<String> = args.clone();
+            a.push(format!("{flag}={value}"));
+            if a[0] == "md" || a[0] == "validate" {
+                a.push("--out".into());
+                a.push(out.to_str().unwrap().into());
+            }
+            let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+            let o = run_cli(&refs);
+            let e = stderr(&o);
+            assert_ne!(o.status.code(), Some(101), "{a:?} panicked: {e}");
+            match o.status.code() {
+                Some(2) => {
+                    let bare = flag.trim_start_matches("--").replace('-', "_");
+                    assert!(e.contains(flag) || e.contains(&bare), "{a:?}: {e}");
+                }
+                Some(0) => {}
+                other => panic!("{a:?}: exit {other:?}: {e}"),
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
 
     /// NaN, infinities, negative, zero and huge values of every numeric flag: an error (exit 2) naming the flag,
     /// or (for a valid value) a tiny run; never a panic (exit 101), never a hang.
     #[test]
-    fn special_values_of_numeric_flags_are_named_errors(pick in 0usize..SPECIAL.len(), row in 0usize..16) {
+    fn special_values_of_numeric_flags_are_named_errors(pick in 0usize..SPECIAL.len(), row in 0usize..64) {
         let dir = scratch(&format!("flags-{pick}-{row}"));
         let table = numeric_flags(&dir);
         let (args, flag) = &table[row % table.len()];

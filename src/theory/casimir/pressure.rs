@@ -149,11 +149,11 @@ impl PressureTable {
         normalisation: Normalisation,
         settings: TableSettings,
     ) -> Result<Self> {
-        if !(box_side.is_finite() && box_side > 0.0) {
+        if !(box_side.is_finite() && box_side > 0.0 && box_side <= MAX_BOX_SIDE) {
             return Err(Error::out_of_range(
                 "box_side",
                 box_side,
-                "box_side > 0 (finite)",
+                format!("0 < box_side <= {MAX_BOX_SIDE:e} r (the pressure table's smallest k is 2 pi / L)"),
             ));
         }
         if !(cutoff_length.is_finite() && cutoff_length > 0.0 && cutoff_length < box_side) {
@@ -300,6 +300,10 @@ impl PressureTable {
         self.prefactor * p
     }
 }
+
+/// Largest box side the pressure table accepts (r): beyond it the smallest wavenumber `2 pi / L` of the integrals
+/// leaves the range where the integrand is evaluated reliably (`L = 1e308` gave NaN).
+pub const MAX_BOX_SIDE: f64 = 1e6;
 
 /// Gauss-Legendre rules of the given orders on `theta` in `[-pi/2, pi/2]`, as `(sin theta, w cos theta)` per node:
 /// the substitution `s = c + h sin theta` of a segment `[c - h, c + h]` (surface offsets or angles).
