@@ -270,8 +270,8 @@ impl RunFolderGuard {
     /// accepted and given one.
     ///
     /// # Errors
-    /// [`Error::Locked`]; [`Error::Checkpoint`] if the marker is of another command or its digest differs (the
-    /// settings were edited after the run started).
+    /// [`Error::Locked`]; [`Error::Checkpoint`] if the marker is of another command; [`Error::Config`] naming the
+    /// settings file if its digest differs (the settings were edited after the run started).
     pub fn resume(dir: &Path, command: &str, digest: u64, settings_file: &Path) -> Result<Self> {
         let lock = RunLock::acquire(dir)?;
         let hex = format!("{digest:016x}");
@@ -287,7 +287,8 @@ impl RunFolderGuard {
                 }
                 if let Some(d) = &m.settings_digest {
                     if *d != hex {
-                        return Err(Error::Checkpoint {
+                        // The run's settings file (run.json, plan.toml), not a checkpoint.
+                        return Err(Error::Config {
                             path: settings_file.to_path_buf(),
                             message: format!(
                                 "edited after the run started (settings digest {hex}, the run was started with \
