@@ -161,12 +161,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 // Every size checked before any is timed: the range, then the memory it needs.
                 let gib =
                     |n: usize| crate::md::engine::memory_for_disks(n as f64) / (1u64 << 30) as f64;
-                if let Some(&n) = s.iter().find(|&&n| !(100..=100_000_000).contains(&n)) {
+                // From 1000 disks the box (73 r at phi = 0.66) holds the reference pair at D_AB = 30 r with its
+                // images; 100 disks gave a 33 r box and an overlap error that named no flag.
+                if let Some(&n) = s.iter().find(|&&n| !(1000..=100_000_000).contains(&n)) {
                     return Err(crate::Error::out_of_range(
                         "--sizes",
                         n as f64,
                         format!(
-                            "100 <= size <= 1e8 disks ({n} disks would need about {:.3} GiB of memory)",
+                            "1000 <= size <= 1e8 disks (the box of a smaller system cannot hold the reference pair; {n} disks would need about {:.3} GiB of memory)",
                             gib(n)
                         ),
                     )

@@ -124,11 +124,15 @@ impl Grid {
     ) -> Result<Self> {
         let per_side = (box_side / min_width).floor() as usize;
         if per_side < 3 {
+            // Either length can be the one to change: name both.
             return Err(Error::invalid(
-                "box_side",
+                "box_side / cell_width",
                 format!(
-                    "the box (side {box_side}) must hold at least 3 cells of width {min_width} per side (L >= 3 \
-                     cell widths)"
+                    "the box (side {}) must hold at least 3 cells of width {} per side (L >= 3 cell widths: \
+                     cell_width <= {})",
+                    crate::error::show_value(box_side),
+                    crate::error::show_value(min_width),
+                    crate::error::show_value(box_side / 3.0)
                 ),
             ));
         }

@@ -339,7 +339,8 @@ fn closed_and_full_standard_output_do_not_panic() {
 
 #[test]
 fn huge_and_empty_sizes_are_errors_naming_the_flag() {
-    for size in ["1000000000", "0"] {
+    // 100 disks: a box too small for the reference pair (it failed with an overlap error naming no flag).
+    for size in ["1000000000", "0", "100"] {
         let o = run_cli(&["bench", "md", "--sizes", size]);
         assert_eq!(o.status.code(), Some(2), "{size}: {}", stderr(&o));
         assert!(stderr(&o).contains("--sizes"), "{}", stderr(&o));
@@ -431,6 +432,18 @@ fn numeric_flags(dir: &Path) -> Vec<(Vec<String>, &'static str)> {
         "--seeds",
     ] {
         table.push((v(&["field", "--grid", "3x3", "--trajectories", "grid"]), f));
+    }
+    for f in ["--kick-rate", "--cell-width", "--repeat"] {
+        table.push((
+            v(&[
+                "bench",
+                "md",
+                "--quick",
+                "--reference-only",
+                "--no-memory-profile",
+            ]),
+            f,
+        ));
     }
     table
 }
