@@ -7,9 +7,7 @@ use crate::plot::colour::series;
 use crate::plot::heatmap::{draw_heatmap, symmetric_limit, HeatmapFigure, Overlay};
 use crate::theory::casimir::TableSettings;
 use crate::theory::maps::models::ReferencePairModel;
-use crate::theory::maps::phase::{
-    interface_only, interface_polyline, phase_slice, InterfacePoint, Parameter, PhaseSlice, Plane,
-};
+use crate::theory::maps::phase::{phase_slice, InterfacePoint, Parameter, PhaseSlice, Plane};
 use crate::theory::maps::surface::interface_surface;
 use crate::Error;
 use std::io::IsTerminal;
@@ -486,10 +484,20 @@ pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
     bar.finish_and_clear();
     let others = args.others.clone().unwrap_or_else(|| default_others(plane));
     let mut other_interfaces = Vec::new();
+    let mut other_forces = Vec::new();
     for &value in &others {
-        let points = interface_only(&model, plane, value, &xs, &ys, args.tolerance)
-            .map_err(|e| Error::invalid("--others", format!("value {value}: {e}")))?;
-        other_interfaces.push((value, points));
+        let other = phase_slice(
+            &model,
+            plane,
+            value,
+            xs.clone(),
+            ys.clone(),
+            args.tolerance,
+            &|_| {},
+        )
+        .map_err(|e| Error::invalid("--others", format!("value {value}: {e}")))?;
+        other_interfaces.push((value, other.interface));
+        other_forces.push(other.forces);
     }
     let surface = if args.surface {
         let phis = grid_with_rows(args.range(Parameter::Phi), size.nx, &[]);
@@ -565,7 +573,7 @@ pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
         }
     }
     for path in &args.plot {
-        draw(path, args, &slice, &other_interfaces)?;
+        draw(path, args, &slice, &other_interfaces, &other_forces)?;
         files.push(path.clone());
     }
     Ok(PhaseOutput {
@@ -609,22 +617,47 @@ fn fixed_text(p: Parameter, value: f64) -> String {
     }
 }
 
+/// The zero contour of a force grid (marching squares) as NaN-separated segments, for drawing an interface that
+/// runs in any direction (the row-wise roots of the interface points miss a piece that runs along the rows).
+/// Values within the rounding floor (F_AB = 0 by symmetry at D_AB = L/2) are left out.
+fn contour_overlay(xs: &[f64], ys: &[f64], forces: &[Vec<f64>]) -> Vec<(f64, f64)> {
+    let scale = forces
+        .iter()
+        .flatten()
+        .filter(|f| f.is_finite())
+        .fold(0.0_f64, |m, f| m.max(f.abs()));
+    let floor = crate::theory::maps::phase::ZERO_FLOOR * scale;
+    let values: Vec<Vec<Option<f64>>> = forces
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&f| (f.is_finite() && f.abs() > floor).then_some(f))
+                .collect()
+        })
+        .collect();
+    crate::math::contour::zero_contour(xs, ys, &values)
+        .into_iter()
+        .flat_map(|[a, b]| [a, b, (f64::NAN, f64::NAN)])
+        .collect()
+}
+
 fn draw(
     path: &Path,
     args: &Args,
     slice: &PhaseSlice,
     others: &[(f64, Vec<InterfacePoint>)],
+    other_forces: &[Vec<Vec<f64>>],
 ) -> anyhow::Result<()> {
     let (px, py, pf) = args.plane.parameters();
     let mut overlays = vec![Overlay {
-        points: interface_polyline(&slice.interface),
+        points: contour_overlay(&slice.xs, &slice.ys, &slice.forces),
         label: format!("F_AB = 0, {}", fixed_text(pf, slice.fixed)),
         dashed: false,
         colour: plotters::style::BLACK,
     }];
-    for (i, (value, points)) in others.iter().enumerate() {
+    for (i, ((value, _), forces)) in others.iter().zip(other_forces).enumerate() {
         overlays.push(Overlay {
-            points: interface_polyline(points),
+            points: contour_overlay(&slice.xs, &slice.ys, forces),
             label: format!("F_AB = 0, {}", fixed_text(pf, *value)),
             dashed: true,
             colour: series(i + 1),
