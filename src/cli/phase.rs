@@ -252,6 +252,8 @@ pub struct PhaseOutput {
     pub slice: PhaseSlice,
     /// Interfaces at the other values of the fixed parameter (dashed lines): (value, points).
     pub other_interfaces: Vec<(f64, Vec<InterfacePoint>)>,
+    /// The force grids (T_0/r) at those values, on the slice's nodes (their interfaces are drawn as contours).
+    pub other_forces: Vec<Vec<Vec<f64>>>,
     /// Files written (CSV and figure).
     pub files: Vec<PathBuf>,
     /// The interface surface (with `--surface`): for each alpha, the phi-d interface points (x = phi, y = d).
@@ -579,6 +581,7 @@ pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
     Ok(PhaseOutput {
         slice,
         other_interfaces,
+        other_forces,
         files,
         surface,
     })
@@ -641,14 +644,24 @@ fn contour_overlay(xs: &[f64], ys: &[f64], forces: &[Vec<f64>]) -> Vec<(f64, f64
         .collect()
 }
 
-fn draw(
-    path: &Path,
-    args: &Args,
+/// The interfaces drawn on the map of `output`: the slice's (solid, black) and those at the other values of the
+/// fixed parameter (dashed), each as the zero contour of its grid.
+pub fn overlays(plane: Plane, output: &PhaseOutput) -> Vec<Overlay> {
+    overlays_of(
+        plane,
+        &output.slice,
+        &output.other_interfaces,
+        &output.other_forces,
+    )
+}
+
+fn overlays_of(
+    plane: Plane,
     slice: &PhaseSlice,
     others: &[(f64, Vec<InterfacePoint>)],
     other_forces: &[Vec<Vec<f64>>],
-) -> anyhow::Result<()> {
-    let (px, py, pf) = args.plane.parameters();
+) -> Vec<Overlay> {
+    let (_, _, pf) = plane.parameters();
     let mut overlays = vec![Overlay {
         points: contour_overlay(&slice.xs, &slice.ys, &slice.forces),
         label: format!("F_AB = 0, {}", fixed_text(pf, slice.fixed)),
@@ -663,6 +676,18 @@ fn draw(
             colour: series(i + 1),
         });
     }
+    overlays
+}
+
+fn draw(
+    path: &Path,
+    args: &Args,
+    slice: &PhaseSlice,
+    others: &[(f64, Vec<InterfacePoint>)],
+    other_forces: &[Vec<Vec<f64>>],
+) -> anyhow::Result<()> {
+    let (px, py, pf) = args.plane.parameters();
+    let overlays = overlays_of(args.plane, slice, others, other_forces);
     let (values, limit, scale_text, bar_label) = match args.colour_scale {
         ColourScale::Percentile => {
             // In 0.01 T_0/r, the force unit of the line figures.

@@ -80,7 +80,25 @@ fn edges(nodes: &[f64]) -> Vec<f64> {
     e
 }
 
-/// Draw overlays (solid or dashed, NaN-separated pieces) on a chart, with legend entries.
+/// The legend of `overlays` as the map figures draw it: `(label, dashed)` of every labelled overlay with a
+/// piece of at least two finite points (an overlay that draws nothing gets no entry), in order.
+pub fn legend_entries(overlays: &[Overlay]) -> Vec<(String, bool)> {
+    overlays
+        .iter()
+        .filter(|o| !o.label.is_empty() && drawable(o))
+        .map(|o| (o.label.clone(), o.dashed))
+        .collect()
+}
+
+/// Whether an overlay has a piece of at least two finite points.
+fn drawable(o: &Overlay) -> bool {
+    o.points
+        .split(|p| !(p.0.is_finite() && p.1.is_finite()))
+        .any(|piece| piece.len() >= 2)
+}
+
+/// Draw overlays (solid or dashed, NaN-separated pieces) on a chart, with the legend entries of
+/// [`legend_entries`].
 pub(crate) fn draw_overlays<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<
         'a,
@@ -312,6 +330,28 @@ pub fn draw_heatmap(path: &Path, fig: &HeatmapFigure<'_>) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_legend_lists_the_overlays_that_draw_something() {
+        let overlay = |label: &str, points: Vec<(f64, f64)>, dashed| Overlay {
+            points,
+            label: label.into(),
+            dashed,
+            colour: BLACK,
+        };
+        let nan = (f64::NAN, f64::NAN);
+        let overlays = [
+            overlay("solid", vec![(0.0, 0.0), (1.0, 1.0)], false),
+            // Single points between breaks draw nothing: no entry (SSW12 Fig. 4a listed such a curve).
+            overlay("nothing", vec![(0.0, 0.0), nan, (1.0, 1.0)], true),
+            overlay("dashed", vec![nan, (0.0, 1.0), (1.0, 0.0)], true),
+            overlay("", vec![(0.0, 0.5), (1.0, 0.5)], false),
+        ];
+        assert_eq!(
+            legend_entries(&overlays),
+            vec![("solid".to_string(), false), ("dashed".to_string(), true)]
+        );
+    }
 
     #[test]
     fn the_legend_goes_to_the_emptiest_corner() {

@@ -85,3 +85,32 @@ fn legends_list_what_is_drawn_and_md_points_carry_error_bars() {
     assert!(out.files.iter().any(|f| f.ends_with("fig1b-md.csv")));
     let _ = std::fs::remove_dir_all(out_dir);
 }
+
+#[test]
+fn map_legends_list_the_interfaces_drawn_solid_or_dashed() {
+    use grancasimir::cli::phase::{execute, overlays, Args, GridSize};
+    use grancasimir::plot::heatmap::legend_entries;
+    // The phi-d slice at alpha = 0.8 with alpha = 0.7 and 0.9 dashed (Fig. 4b), on a small grid.
+    let args = Args {
+        grid: Some(GridSize { nx: 16, ny: 12 }),
+        ..Args::default()
+    };
+    let out = execute(&args).unwrap();
+    let drawn = overlays(args.plane, &out);
+    let entries = legend_entries(&drawn);
+    assert!(!entries.is_empty());
+    // The slice's own interface first, solid; every other entry dashed; none without a drawn piece.
+    assert!(!entries[0].1, "{entries:?}");
+    assert!(entries[1..].iter().all(|e| e.1), "{entries:?}");
+    for (label, _) in &entries {
+        let o = drawn.iter().find(|o| &o.label == label).unwrap();
+        let finite = o.points.iter().filter(|p| p.0.is_finite()).count();
+        assert!(finite >= 2, "{label}: {finite} points");
+    }
+    // An interface that does not cross the slice has no entry.
+    for o in &drawn {
+        if o.points.iter().all(|p| !p.0.is_finite()) {
+            assert!(!entries.iter().any(|e| e.0 == o.label), "{}", o.label);
+        }
+    }
+}
