@@ -42,7 +42,7 @@ pub struct Args {
     /// Coarse sweeps and grids (a few seconds; for tests and a first look).
     #[arg(long)]
     pub quick: bool,
-    /// Figure formats, comma-separated [default: png,svg]. PDF is not offered (docs/figures.md says why).
+    /// Figure formats, comma-separated: png, svg, pdf [default: png,svg].
     #[arg(long, value_enum, value_delimiter = ',')]
     pub format: Vec<FigureFormat>,
 }
@@ -54,6 +54,8 @@ pub enum FigureFormat {
     Png,
     /// Vector SVG.
     Svg,
+    /// PDF (converted from the SVG, fonts embedded).
+    Pdf,
 }
 
 impl FigureFormat {
@@ -62,6 +64,7 @@ impl FigureFormat {
         match self {
             FigureFormat::Png => "png",
             FigureFormat::Svg => "svg",
+            FigureFormat::Pdf => "pdf",
         }
     }
 }

@@ -683,11 +683,15 @@ mod tests {
             vec![(0.0, -1.0), (1.0, 1.0)],
             2,
         ));
-        for name in ["a.png", "a.svg"] {
+        for name in ["a.png", "a.svg", "a.pdf"] {
             let path = dir.join(name);
             render(&path, &[panel.clone(), lin.clone()], (800, 400)).unwrap();
             assert!(std::fs::metadata(&path).unwrap().len() > 1000);
         }
+        // The PDF is a PDF with the embedded font for its text.
+        let pdf = std::fs::read(dir.join("a.pdf")).unwrap();
+        assert!(pdf.starts_with(b"%PDF-"));
+        assert!(pdf.windows(10).any(|w| w == b"DejaVuSans"));
         assert!(render(&dir.join("a.jpg"), &[panel], (800, 400)).is_err());
         let _ = std::fs::remove_dir_all(&dir);
     }

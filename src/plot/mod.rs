@@ -82,6 +82,8 @@ pub enum Format {
     Png,
     /// Vector SVG.
     Svg,
+    /// PDF, converted from the SVG with the embedded font (`svg2pdf`).
+    Pdf,
 }
 
 /// The figure format named by `path`'s extension (`.png` or `.svg`).
@@ -97,14 +99,39 @@ pub fn format_of(path: &Path) -> Result<Format> {
     {
         Some("png") => Ok(Format::Png),
         Some("svg") => Ok(Format::Svg),
+        Some("pdf") => Ok(Format::Pdf),
         _ => Err(Error::invalid(
             "plot",
             format!(
-                "{}: the figure file must end in .png or .svg",
+                "{}: the figure file must end in .png, .svg or .pdf",
                 path.display()
             ),
         )),
     }
+}
+
+/// Convert the SVG text `svg` (as plotters writes it) to a PDF file at `path`, with the embedded DejaVu Sans as the
+/// font of its text (written atomically).
+///
+/// # Errors
+/// An SVG that does not parse, a failed conversion, or an unwritable file.
+pub(crate) fn svg_to_pdf(svg: &str, path: &Path) -> Result<()> {
+    let mut options = svg2pdf::usvg::Options::default();
+    options
+        .fontdb_mut()
+        .load_font_data(dejavu::sans::regular().to_vec());
+    options
+        .fontdb_mut()
+        .load_font_data(dejavu::sans::bold().to_vec());
+    options.fontdb_mut().set_sans_serif_family("DejaVu Sans");
+    let tree = svg2pdf::usvg::Tree::from_str(svg, &options).map_err(|e| plot_error(path, e))?;
+    let pdf = svg2pdf::to_pdf(
+        &tree,
+        svg2pdf::ConversionOptions::default(),
+        svg2pdf::PageOptions::default(),
+    )
+    .map_err(|e| plot_error(path, format!("{e:?}")))?;
+    crate::io::atomic::write_atomic(path, &pdf)
 }
 
 /// Wrap a drawing error with the figure path.
@@ -144,6 +171,16 @@ macro_rules! render_figure {
                     plotters::prelude::SVGBackend::new(path, $size),
                 );
                 $draw(&root, $($arg),*).and_then(|_| root.present().map_err(|e| e.into()))
+            }
+            $crate::plot::Format::Pdf => {
+                let mut svg = String::new();
+                let drawn: std::result::Result<(), Box<dyn std::error::Error>> = {
+                    let root = plotters::prelude::IntoDrawingArea::into_drawing_area(
+                        plotters::prelude::SVGBackend::with_string(&mut svg, $size),
+                    );
+                    $draw(&root, $($arg),*).and_then(|_| root.present().map_err(|e| e.into()))
+                };
+                drawn.and_then(|_| $crate::plot::svg_to_pdf(&svg, path).map_err(|e| e.into()))
             }
         };
         result.map_err(|e| $crate::plot::plot_error(path, e))
