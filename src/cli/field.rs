@@ -112,7 +112,7 @@ pub struct Args {
     /// CSV prefix: PREFIX-grid.csv, PREFIX-equilibria.csv, PREFIX-trajectories.csv, PREFIX-points.csv.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Figure files (.png or .svg; comma-separated to draw several, e.g. `f.png,f.svg`).
+    /// Figure files (.png, .svg or .pdf; comma-separated to draw several, e.g. `f.png,f.svg`).
     #[arg(long, value_delimiter = ',')]
     pub plot: Vec<PathBuf>,
 }

@@ -214,7 +214,7 @@ pub struct Args {
     /// CSV prefix: writes PREFIX-grid.csv, PREFIX-interface.csv (and PREFIX-surface.csv with --surface).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Heatmap figure files (.png or .svg; comma-separated to draw several, e.g. `f.png,f.svg`).
+    /// Heatmap figure files (.png, .svg or .pdf; comma-separated to draw several, e.g. `f.png,f.svg`).
     #[arg(long, value_delimiter = ',')]
     pub plot: Vec<PathBuf>,
 }

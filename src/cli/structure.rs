@@ -42,7 +42,7 @@ pub struct Args {
     /// Write the CSV here instead of stdout (with several phi: `<stem>_phi<value>.<ext>` each).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Render the normalised curves to this .png or .svg file (one panel per phi).
+    /// Render the normalised curves to this .png, .svg or .pdf file (one panel per phi).
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Shared state-point and model flags.

@@ -431,6 +431,6 @@ mod tests {
         let e = draw_heatmap(Path::new("/tmp/x.jpg"), &fig)
             .unwrap_err()
             .to_string();
-        assert!(e.contains(".png or .svg"), "{e}");
+        assert!(e.contains(".png, .svg or .pdf"), "{e}");
     }
 }
