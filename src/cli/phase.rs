@@ -624,12 +624,7 @@ fn fixed_text(p: Parameter, value: f64) -> String {
 /// runs in any direction (the row-wise roots of the interface points miss a piece that runs along the rows).
 /// Values within the rounding floor (F_AB = 0 by symmetry at D_AB = L/2) are left out.
 fn contour_overlay(xs: &[f64], ys: &[f64], forces: &[Vec<f64>]) -> Vec<(f64, f64)> {
-    let scale = forces
-        .iter()
-        .flatten()
-        .filter(|f| f.is_finite())
-        .fold(0.0_f64, |m, f| m.max(f.abs()));
-    let floor = crate::theory::maps::phase::ZERO_FLOOR * scale;
+    let floor = crate::theory::maps::phase::rounding_floor(forces);
     let values: Vec<Vec<Option<f64>>> = forces
         .iter()
         .map(|row| {

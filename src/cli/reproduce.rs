@@ -344,15 +344,7 @@ fn md_series(label: &str, points: impl Iterator<Item = (f64, (f64, f64))>, color
 
 /// The y extent of a panel's lines and marker centres (not of the error bars), padded by 6 %.
 fn panel_extent(panel: &Panel) -> (f64, f64) {
-    let (lo, hi) = panel
-        .series
-        .iter()
-        .flat_map(|s| s.segments.iter().flatten())
-        .map(|p| p.1)
-        .filter(|y| y.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-            (a.min(y), b.max(y))
-        });
+    let (lo, hi) = panel.y_extent().unwrap_or((-1.0, 1.0));
     let pad = 0.06 * (hi - lo).max(1e-12);
     (lo - pad, hi + pad)
 }

@@ -335,6 +335,12 @@ impl Panel {
         v.is_finite() && (scale == Scale::Linear || v > 0.0)
     }
 
+    /// The y range of the plottable points (lines and marker centres), without the error bars; `None` if the panel
+    /// has no plottable point. For a fixed frame that holds the curves and the measured means but clips long bars.
+    pub fn y_extent(&self) -> Option<(f64, f64)> {
+        self.data_range(|p| p.1, self.y_scale, false)
+    }
+
     /// The range of the plottable values `pick` takes from the points, with the error bars if `errors` (the y
     /// range).
     fn data_range(

@@ -199,6 +199,17 @@ pub fn force_grid<M: PairForceModel>(
 /// Grid values with `|F| <= ZERO_FLOOR * max |F|` are treated as zero (rounding noise) by [`locate_interface`].
 pub const ZERO_FLOOR: f64 = 1e-9;
 
+/// The magnitude below which a grid value counts as zero: [`ZERO_FLOOR`] times the largest finite |F_AB| of the
+/// grid (F_AB vanishes by symmetry at D_AB = L/2, where the computed value is rounding noise of either sign).
+pub fn rounding_floor(forces: &[Vec<f64>]) -> f64 {
+    ZERO_FLOOR
+        * forces
+            .iter()
+            .flatten()
+            .filter(|f| f.is_finite())
+            .fold(0.0_f64, |m, f| m.max(f.abs()))
+}
+
 /// Locate the interface: in every grid row, each pair of neighbouring nodes with opposite signs of `F_AB`
 /// brackets a root in x, refined by Brent's method to `tolerance` (in x units).
 ///
@@ -213,11 +224,7 @@ pub fn locate_interface<M: PairForceModel>(
     forces: &[Vec<f64>],
     tolerance: f64,
 ) -> Result<Vec<InterfacePoint>> {
-    let scale = forces
-        .iter()
-        .flatten()
-        .filter(|f| f.is_finite())
-        .fold(0.0_f64, |m, f| m.max(f.abs()));
+    let floor = rounding_floor(forces);
     let rows: Vec<Vec<InterfacePoint>> = ys
         .par_iter()
         .zip(forces.par_iter())
@@ -232,7 +239,6 @@ pub fn locate_interface<M: PairForceModel>(
                 let (a, b) = (row[ix], row[ix + 1]);
                 // Values within the rounding floor count as zero and bracket nothing: F_AB vanishes by symmetry at
                 // D_AB = L/2, where the computed value is rounding noise of either sign.
-                let floor = ZERO_FLOOR * scale;
                 if !(a.is_finite() && b.is_finite())
                     || a.abs() <= floor
                     || b.abs() <= floor
