@@ -81,7 +81,14 @@ pub fn wavenumbers(args: &Args, config: &ConfigFile) -> crate::Result<Vec<f64>> 
             args.k_max.or(config.k_max).unwrap_or(DEFAULT_K_MAX),
             points,
         )?;
-        (grid, "k", false)
+        // A grid point out of range comes from its ends: name them, as flags or as the file's keys.
+        if args.k_min.is_some() || args.k_max.is_some() {
+            (grid, "--k-min / --k-max", false)
+        } else if config.k_min.is_some() || config.k_max.is_some() {
+            (grid, "k_min / k_max", true)
+        } else {
+            (grid, "k", false)
+        }
     };
     let in_file = |e: Error| match (&config.source, from_file) {
         (Some(path), true) => crate::io::config::in_file(e, path),

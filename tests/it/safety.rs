@@ -379,6 +379,22 @@ fn numeric_flags(dir: &Path) -> Vec<(Vec<String>, &'static str)> {
     .collect();
     let v = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
     let mut table = Vec::new();
+    // A flag is given once: the base arguments leave out the one under test.
+    let without = |base: &[String], flag: &str| -> Vec<String> {
+        let mut out = Vec::new();
+        let mut skip = false;
+        for a in base {
+            if std::mem::take(&mut skip) {
+                continue;
+            }
+            if a == flag {
+                skip = true;
+                continue;
+            }
+            out.push(a.clone());
+        }
+        out
+    };
     for f in [
         "--phi",
         "--alpha",
@@ -387,7 +403,7 @@ fn numeric_flags(dir: &Path) -> Vec<(Vec<String>, &'static str)> {
         "--kick-rate",
         "--checkpoint-minutes",
     ] {
-        table.push((md.clone(), f));
+        table.push((without(&md, f), f));
     }
     table.push((v(&["state"]), "--phi"));
     for f in ["--alpha", "--xi", "--temperature", "--radius"] {
@@ -433,6 +449,28 @@ fn numeric_flags(dir: &Path) -> Vec<(Vec<String>, &'static str)> {
     ] {
         table.push((v(&["field", "--grid", "3x3", "--trajectories", "grid"]), f));
     }
+    // The counts, seeds and the remaining single-number flags.
+    for f in ["--intervals", "--seed", "--samples", "--replicas"] {
+        table.push((without(&md, f), f));
+    }
+    for f in ["--k-min", "--k-max", "--points"] {
+        table.push((v(&["structure", "--phi", "0.3"]), f));
+    }
+    for f in ["--replicas", "--seed"] {
+        table.push((v(&["validate", "--plan", &p]), f));
+    }
+    table.push((
+        v(&["nonadditivity", "data/configs/triple-x.toml"]),
+        "--points",
+    ));
+    let phase = v(&["phase", "--nx", "3", "--ny", "3", "--others"]);
+    for f in ["--nx", "--ny", "--rows"] {
+        table.push((without(&phase, f), f));
+    }
+    table.push((
+        v(&["field", "--grid", "3x3", "--trajectories", "ring"]),
+        "--ring-count",
+    ));
     for f in ["--kick-rate", "--cell-width", "--repeat"] {
         table.push((
             v(&[
