@@ -656,6 +656,7 @@ struct ReplicaOutcome {
 
 fn write_structure(path: &Path, results: &Results) -> anyhow::Result<()> {
     let s = &results.structure;
+    let error = |i: usize, c: usize| s.errors.get(i).and_then(|e| e[c]).unwrap_or(f64::NAN);
     let rows: Vec<Vec<f64>> = (0..s.k.len())
         .map(|i| {
             vec![
@@ -665,6 +666,17 @@ fn write_structure(path: &Path, results: &Results) -> anyhow::Result<()> {
                 s.temperature_temperature[i],
                 s.longitudinal[i],
                 s.transverse[i],
+                s.wavevectors.get(i).map_or(f64::NAN, |&m| f64::from(m)),
+                error(i, 0),
+                error(i, 1),
+                error(i, 2),
+                error(i, 3),
+                error(i, 4),
+                s.decorrelation_samples
+                    .get(i)
+                    .copied()
+                    .flatten()
+                    .unwrap_or(f64::NAN),
             ]
         })
         .collect();
@@ -676,8 +688,26 @@ fn write_structure(path: &Path, results: &Results) -> anyhow::Result<()> {
                 s.samples, results.packing_fraction, results.restitution, results.disks
             ),
             "estimators of docs/theory.md section 1.3 with V = free area; binned by |m|^2".into(),
+            "*_error: standard error by blocking over samples (docs/md-engine.md, \"Structure-factor errors\"), combined \
+             over replicas; wavevectors per shell (half plane); decorrelation_samples: the largest of the five, \
+             in samples; NaN: not measured"
+                .into(),
         ],
-        &["k", "S_nn", "S_nT", "S_TT", "S_par", "S_perp"],
+        &[
+            "k",
+            "S_nn",
+            "S_nT",
+            "S_TT",
+            "S_par",
+            "S_perp",
+            "wavevectors",
+            "S_nn_error",
+            "S_nT_error",
+            "S_TT_error",
+            "S_par_error",
+            "S_perp_error",
+            "decorrelation_samples",
+        ],
         &rows,
     )?;
     Ok(())

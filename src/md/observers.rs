@@ -7,6 +7,11 @@
 //! * `j_k = sum_i v_i e^{-i k.r_i}`, `S_par = (m/N) <|khat.j_k|^2>`, `S_perp = (m/N) <|khat_perp.j_k|^2>`.
 //!
 //! `A` is the free area (box minus intruders) and `n = N/A`, the conventions of [`crate::md`].
+//!
+//! Errors: every sample's shell averages also go into an online blocking analysis ([`Blocking`], Flyvbjerg &
+//! Petersen 1989, the rule of [`super::statistics::block_standard_error`]): the standard error of each shell's
+//! mean is the plateau over block lengths `2^l` samples with at least 8 blocks, and the ratio of that error to
+//! the naive one gives the measured decorrelation time in samples.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +26,109 @@ pub struct StructureAccumulator {
     /// Sums over samples and shell members: nn, nT, TT, par, perp.
     sums: Vec<[f64; 5]>,
     samples: u64,
+    /// The blocking analysis of the per-sample shell averages (absent in checkpoints written before it existed:
+    /// such a run reports no errors).
+    #[serde(default)]
+    blocking: Blocking,
+}
+
+/// Online blocking analysis of a vector-valued series (one `[f64; 5]` per shell per sample): level `l` holds
+/// the sums and sums of squares of the means of blocks of `2^l` samples, and the one block half filled.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Blocking {
+    levels: Vec<BlockLevel>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct BlockLevel {
+    count: u64,
+    sum: Vec<[f64; 5]>,
+    sum_sq: Vec<[f64; 5]>,
+    /// The first block of a pair, waiting for its partner.
+    pending: Option<Vec<[f64; 5]>>,
+}
+
+impl Blocking {
+    /// Add one sample (`values[shell]`).
+    pub fn push(&mut self, values: Vec<[f64; 5]>) {
+        let mut carry = values;
+        let mut l = 0;
+        loop {
+            if self.levels.len() == l {
+                self.levels.push(BlockLevel {
+                    count: 0,
+                    sum: vec![[0.0; 5]; carry.len()],
+                    sum_sq: vec![[0.0; 5]; carry.len()],
+                    pending: None,
+                });
+            }
+            let level = &mut self.levels[l];
+            level.count += 1;
+            for ((s, q), v) in level.sum.iter_mut().zip(&mut level.sum_sq).zip(&carry) {
+                for c in 0..5 {
+                    s[c] += v[c];
+                    q[c] += v[c] * v[c];
+                }
+            }
+            match level.pending.take() {
+                None => {
+                    level.pending = Some(carry);
+                    return;
+                }
+                Some(first) => {
+                    carry = first
+                        .iter()
+                        .zip(&carry)
+                        .map(|(a, b)| std::array::from_fn(|c| 0.5 * (a[c] + b[c])))
+                        .collect();
+                    l += 1;
+                }
+            }
+        }
+    }
+
+    /// Samples pushed.
+    pub fn samples(&self) -> u64 {
+        self.levels.first().map_or(0, |l| l.count)
+    }
+
+    /// Per shell and quantity: the standard error of the mean (the largest naive error `s/sqrt(n)` over the levels
+    /// with at least 8 blocks, or level 0 when there are fewer than 16 samples) and the decorrelation time in
+    /// samples, `(error / naive error of level 0)^2 / 2` (1/2 for uncorrelated samples). NaN below 2 samples.
+    pub fn errors(&self) -> (Vec<[f64; 5]>, Vec<[f64; 5]>) {
+        let shells = self.levels.first().map_or(0, |l| l.sum.len());
+        let naive = |level: &BlockLevel, shell: usize, c: usize| {
+            let n = level.count as f64;
+            if level.count < 2 {
+                return f64::NAN;
+            }
+            let mean = level.sum[shell][c] / n;
+            let var = ((level.sum_sq[shell][c] / n - mean * mean) * n / (n - 1.0)).max(0.0);
+            (var / n).sqrt()
+        };
+        let mut error = vec![[f64::NAN; 5]; shells];
+        let mut decorrelation = vec![[f64::NAN; 5]; shells];
+        for shell in 0..shells {
+            for c in 0..5 {
+                let base = naive(&self.levels[0], shell, c);
+                let plateau = self
+                    .levels
+                    .iter()
+                    .enumerate()
+                    .filter(|(l, level)| *l == 0 || level.count >= 8)
+                    .map(|(_, level)| naive(level, shell, c))
+                    .filter(|e| e.is_finite())
+                    .fold(f64::NAN, f64::max);
+                error[shell][c] = plateau;
+                decorrelation[shell][c] = if base > 0.0 {
+                    0.5 * (plateau / base).powi(2)
+                } else {
+                    f64::NAN
+                };
+            }
+        }
+        (error, decorrelation)
+    }
 }
 
 impl StructureAccumulator {
@@ -45,6 +153,7 @@ impl StructureAccumulator {
             shells,
             multiplicity,
             samples: 0,
+            blocking: Blocking::default(),
         }
     }
 
@@ -57,6 +166,11 @@ impl StructureAccumulator {
             && self.multiplicity == fresh.multiplicity
             && self.sums.len() == fresh.sums.len()
             && self.sums.iter().flatten().all(|v| v.is_finite())
+            && self
+                .blocking
+                .levels
+                .iter()
+                .all(|l| l.sum.len() == self.shells.len() && l.sum_sq.len() == self.shells.len())
     }
 
     /// Number of configurations sampled.
@@ -110,6 +224,7 @@ impl StructureAccumulator {
                 }
             }
         }
+        let mut this_sample = vec![[0.0f64; 5]; self.shells.len()];
         for (mx, my) in half_plane(m) {
             let s = ((my + m) as usize) * width + (mx + m) as usize;
             // Invariant: `shells` holds every |m|^2 of the half plane of `max_mode` (built by `new`; a restored
@@ -123,12 +238,27 @@ impl StructureAccumulator {
                 -ky * jx[s][0] + kx * jy[s][0],
                 -ky * jx[s][1] + kx * jy[s][1],
             ];
-            let acc = &mut self.sums[shell];
+            let acc = &mut this_sample[shell];
             acc[0] += (r[0] * r[0] + r[1] * r[1]) / area;
             acc[1] += (r[0] * h[0] + r[1] * h[1]) / area;
             acc[2] += (h[0] * h[0] + h[1] * h[1]) / area;
             acc[3] += mass / count * (par[0] * par[0] + par[1] * par[1]);
             acc[4] += mass / count * (perp[0] * perp[0] + perp[1] * perp[1]);
+        }
+        for ((sum, v), &m) in self
+            .sums
+            .iter_mut()
+            .zip(&mut this_sample)
+            .zip(&self.multiplicity)
+        {
+            for c in 0..5 {
+                sum[c] += v[c];
+                v[c] /= f64::from(m);
+            }
+        }
+        // A run restored from a checkpoint without the blocking analysis keeps it empty (it reports no errors).
+        if self.blocking.samples() == self.samples {
+            self.blocking.push(this_sample);
         }
         self.samples += 1;
     }
@@ -156,6 +286,20 @@ impl StructureAccumulator {
             })
             .collect();
         (k, values)
+    }
+}
+
+impl StructureAccumulator {
+    /// Per shell: the number of wavevectors (half plane), the standard errors of
+    /// `[S_nn, S_nT, S_TT, S_par, S_perp]` and their decorrelation times in samples ([`Blocking::errors`]). The
+    /// errors are NaN for a run continued from a checkpoint written before errors were measured.
+    pub fn errors(&self) -> (Vec<u32>, Vec<[f64; 5]>, Vec<[f64; 5]>) {
+        let (mut error, mut decorrelation) = self.blocking.errors();
+        if self.blocking.samples() != self.samples || error.len() != self.shells.len() {
+            error = vec![[f64::NAN; 5]; self.shells.len()];
+            decorrelation = error.clone();
+        }
+        (self.multiplicity.clone(), error, decorrelation)
     }
 }
 
@@ -198,5 +342,47 @@ mod tests {
         for v in s {
             assert!((v[0] - 0.01).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn blocking_gives_the_error_of_independent_samples_and_sees_correlation() {
+        // Independent uniform samples (variance 1/12): the error is about sqrt(1/12/n), decorrelation about 1/2.
+        let mut rng = 12345u64;
+        let mut uniform = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 4096;
+        let mut independent = Blocking::default();
+        let mut correlated = Blocking::default();
+        let mut held = 0.0;
+        for i in 0..n {
+            let u = uniform();
+            independent.push(vec![[u; 5]]);
+            // Each value repeated 16 times: decorrelation time about 16 samples.
+            if i % 16 == 0 {
+                held = uniform();
+            }
+            correlated.push(vec![[held; 5]]);
+        }
+        let (e, d) = independent.errors();
+        let expected = (1.0 / 12.0 / n as f64).sqrt();
+        assert!(
+            (e[0][0] / expected - 1.0).abs() < 0.3,
+            "{} vs {expected}",
+            e[0][0]
+        );
+        assert!(d[0][0] > 0.3 && d[0][0] < 1.5, "{}", d[0][0]);
+        let (e, d) = correlated.errors();
+        let expected = (1.0 / 12.0 / (n / 16) as f64).sqrt();
+        assert!(
+            (e[0][0] / expected - 1.0).abs() < 0.35,
+            "{} vs {expected}",
+            e[0][0]
+        );
+        assert!(d[0][0] > 5.0 && d[0][0] < 25.0, "{}", d[0][0]);
+        assert_eq!(independent.samples(), n as u64);
     }
 }

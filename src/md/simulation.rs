@@ -120,6 +120,17 @@ pub struct StructureFactors {
     pub transverse: Vec<f64>,
     /// Number of configurations averaged.
     pub samples: u64,
+    /// Wavevectors per shell (half plane: `k` and `-k` counted once).
+    #[serde(default)]
+    pub wavevectors: Vec<u32>,
+    /// Standard errors of `[S_nn, S_nT, S_TT, S_par, S_perp]` per shell, by blocking over the samples of a run
+    /// and combined over replicas (`None`: not measured, e.g. fewer than two samples, or a run continued from a
+    /// checkpoint written before errors were measured).
+    #[serde(default)]
+    pub errors: Vec<[Option<f64>; 5]>,
+    /// The largest decorrelation time of the five, in samples, per shell (1/2 for independent samples).
+    #[serde(default)]
+    pub decorrelation_samples: Vec<Option<f64>>,
 }
 
 /// Everything a run measured, with error bars.
@@ -498,6 +509,8 @@ impl Simulation {
             .collect();
         let (k, values) = self.structure.averages(self.engine.box_side());
         let column = |c: usize| values.iter().map(|v| v[c]).collect::<Vec<f64>>();
+        let (wavevectors, errors, decorrelation) = self.structure.errors();
+        let finite = |v: f64| v.is_finite().then_some(v);
         Results {
             disks: self.engine.disk_count(),
             packing_fraction: self.packing_fraction,
@@ -523,6 +536,12 @@ impl Simulation {
                 longitudinal: column(3),
                 transverse: column(4),
                 samples: self.structure.samples(),
+                wavevectors,
+                errors: errors.iter().map(|e| e.map(finite)).collect(),
+                decorrelation_samples: decorrelation
+                    .iter()
+                    .map(|d| finite(d.iter().copied().fold(f64::NAN, f64::max)))
+                    .collect(),
             },
             seeds: vec![self.seed],
         }
@@ -630,6 +649,30 @@ impl Simulation {
     }
 }
 
+/// The standard errors of the sample-weighted replica average: `sqrt(sum_i (w_i e_i)^2)` with `w_i` the
+/// replica's share of the samples; `None` where any replica has none.
+fn combine_errors(parts: &[Results], total_samples: u64) -> Vec<[Option<f64>; 5]> {
+    let shells = parts.first().map_or(0, |p| p.structure.errors.len());
+    (0..shells)
+        .map(|i| {
+            std::array::from_fn(|c| {
+                parts
+                    .iter()
+                    .map(|p| {
+                        let w = p.structure.samples as f64 / total_samples.max(1) as f64;
+                        p.structure
+                            .errors
+                            .get(i)
+                            .and_then(|e| e[c])
+                            .map(|e| (w * e).powi(2))
+                    })
+                    .sum::<Option<f64>>()
+                    .map(f64::sqrt)
+            })
+        })
+        .collect()
+}
+
 impl Results {
     /// Combine independent replicas (same state point, different seeds): series statistics combined with
     /// [`SeriesStatistics::combine`], structure factors averaged with equal weights per sample.
@@ -689,6 +732,16 @@ impl Results {
                 longitudinal: average(&|s| &s.longitudinal),
                 transverse: average(&|s| &s.transverse),
                 samples: total_samples,
+                wavevectors: first.structure.wavevectors.clone(),
+                errors: combine_errors(parts, total_samples),
+                decorrelation_samples: (0..first.structure.decorrelation_samples.len())
+                    .map(|i| {
+                        parts
+                            .iter()
+                            .map(|p| p.structure.decorrelation_samples.get(i).copied().flatten())
+                            .try_fold(f64::NAN, |m, d| d.map(|d| m.max(d)))
+                    })
+                    .collect(),
             },
             seeds: parts.iter().flat_map(|p| p.seeds.clone()).collect(),
             ..first.clone()

@@ -129,7 +129,58 @@ pub struct StructureComparison {
     pub max_relative_deviation: [f64; 5],
     /// The same over `k r < 0.3`, where hydrodynamics can hold (`k sigma < 0.6`).
     pub max_relative_deviation_hydrodynamic: [f64; 5],
+    /// Standard errors of `md`, per bin (`None`: not measured, e.g. a run recorded before errors were).
+    pub md_error: Vec<[Option<f64>; 5]>,
+    /// Per theory variant of [`STRUCTURE_VARIANTS`]: `chi^2` of each structure factor over the bins with
+    /// `k r < 0.3` and measured errors.
+    pub variants: Vec<StructureVariantFit>,
 }
+
+/// One theory variant against the MD structure factors of a point.
+#[derive(Debug, Clone, Serialize)]
+pub struct StructureVariantFit {
+    /// The variant's name ([`STRUCTURE_VARIANTS`]).
+    pub name: String,
+    /// `chi^2` of `[S_nn/n, S_nT/T, S_TT n/T^2, S_par/T, S_perp/T]` over the bins with `k r < 0.3`.
+    pub chi2: [f64; 5],
+    /// The bins counted (the degrees of freedom of each `chi^2`).
+    pub bins: usize,
+}
+
+/// The theory variants put against the MD structure factors: the default model and each switch that changes
+/// the structure factors (docs/theory.md section 3 for the Sonine correction, the kick noise of the temperature
+/// equation in section 4).
+pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
+    vec![
+        ("default", ModelOptions::default()),
+        (
+            "kick-T noise",
+            ModelOptions {
+                kick_temperature_noise: true,
+                ..ModelOptions::default()
+            },
+        ),
+        (
+            "Sonine",
+            ModelOptions {
+                sonine_correction: true,
+                ..ModelOptions::default()
+            },
+        ),
+        (
+            "kick-T noise + Sonine",
+            ModelOptions {
+                kick_temperature_noise: true,
+                sonine_correction: true,
+                ..ModelOptions::default()
+            },
+        ),
+    ]
+}
+
+/// Names of [`structure_variants`], in order.
+pub const STRUCTURE_VARIANTS: [&str; 4] =
+    ["default", "kick-T noise", "Sonine", "kick-T noise + Sonine"];
 
 /// Width of the logarithmic bins in `ln k` over which MD shells are averaged.
 pub const STRUCTURE_BIN_WIDTH: f64 = 0.1;
@@ -262,6 +313,8 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
     // Average the shells in logarithmic bins of width 0.1 in ln k (single shells hold few wavevectors and are
     // noisy); the theory is evaluated at each bin's mean k.
     let mut bins: Vec<(f64, [f64; 5], usize)> = Vec::new();
+    // Per bin: the summed squared errors of its shells (None once a shell has none).
+    let mut bin_errors: Vec<[Option<f64>; 5]> = Vec::new();
     let mut current_bin = i64::MIN;
     for (i, &k) in s.k.iter().enumerate() {
         let b = (k.ln() / STRUCTURE_BIN_WIDTH).floor() as i64;
@@ -272,9 +325,19 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
             s.longitudinal[i] / t,
             s.transverse[i] / t,
         ];
+        let scales = [1.0 / n, 1.0 / t, n / (t * t), 1.0 / t, 1.0 / t];
         if b != current_bin || bins.is_empty() {
             bins.push((0.0, [0.0; 5], 0));
+            bin_errors.push([Some(0.0); 5]);
             current_bin = b;
+        }
+        if let Some(e) = bin_errors.last_mut() {
+            for q in 0..5 {
+                let shell = s.errors.get(i).and_then(|e| e[q]);
+                e[q] = e[q]
+                    .zip(shell)
+                    .map(|(sum, x)| sum + (x * scales[q]).powi(2));
+            }
         }
         // Invariant: `bins` is not empty (a bin is pushed above when it is).
         let last = bins.last_mut().expect("pushed");
@@ -287,12 +350,36 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
     let mut md = Vec::new();
     let mut theory = Vec::new();
     let mut ks = Vec::new();
-    for (ksum, vsum, count) in bins {
+    let mut md_error = Vec::new();
+    for ((ksum, vsum, count), errors) in bins.into_iter().zip(bin_errors) {
         let c = count as f64;
         let k = ksum / c;
         ks.push(k);
         md.push(vsum.map(|v| v / c));
+        md_error.push(errors.map(|e| e.map(|e| e.sqrt() / c)));
         theory.push(theory_structure(&fluid, k, t));
+    }
+    let mut variants = Vec::new();
+    for (name, options) in structure_variants() {
+        let variant = DrivenFluid::new(&state, &options)?;
+        let mut chi2 = [0.0; 5];
+        let mut counted = 0;
+        for ((&k, m), e) in ks.iter().zip(&md).zip(&md_error) {
+            if k >= HYDRODYNAMIC_K || e.iter().any(|e| !e.is_some_and(|e| e > 0.0)) {
+                continue;
+            }
+            let th = theory_structure(&variant, k, t);
+            counted += 1;
+            for q in 0..5 {
+                let error = e[q].unwrap_or(f64::NAN);
+                chi2[q] += ((m[q] - th[q]) / error).powi(2);
+            }
+        }
+        variants.push(StructureVariantFit {
+            name: name.to_string(),
+            chi2,
+            bins: counted,
+        });
     }
     let deviation = |k_max: f64| {
         let mut max_rel = [0.0f64; 5];
@@ -326,6 +413,8 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
         theory,
         max_relative_deviation: max_rel,
         max_relative_deviation_hydrodynamic: hydrodynamic,
+        md_error,
+        variants,
     }))
 }
 
@@ -892,10 +981,14 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
     let mut panels = Vec::new();
     for s in &report.structure {
         let mut panel = Panel::new(
-            format!(
-                "phi = {}: MD (dots; no per-bin errors) against theory (lines)",
-                s.phi
-            ),
+            if s.md_error.iter().flatten().any(Option::is_some) {
+                format!("phi = {}: MD (+- 1 sigma) against theory (lines)", s.phi)
+            } else {
+                format!(
+                    "phi = {}: MD (dots; recorded without errors) against theory (lines)",
+                    s.phi
+                )
+            },
             "k r",
             "normalised structure factor",
         )
@@ -918,9 +1011,22 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
                     .zip(&s.md)
                     .map(|(&k, m)| (k, sign * m[q]))
                     .collect();
+            let errors: Vec<Option<f64>> = (0..md.len())
+                .map(|i| s.md_error.get(i).and_then(|e| e[q]))
+                .collect();
+            let md_series = if errors.iter().all(Option::is_some) && !errors.is_empty() {
+                Series::measured(
+                    format!("{label} MD"),
+                    md.clone(),
+                    errors.iter().map(|e| e.unwrap_or(0.0)).collect(),
+                    q,
+                )
+            } else {
+                Series::new(format!("{label} MD"), md, q).markers()
+            };
             panel = panel
                 .with_series(Series::new(format!("{label} theory"), dense, q))
-                .with_series(Series::new(format!("{label} MD"), md, q).markers());
+                .with_series(md_series);
         }
         panels.push(panel);
     }
@@ -1035,14 +1141,26 @@ pub fn write_report(
             "theory_s_tt_n_over_t2",
             "theory_s_par_over_t",
             "theory_s_perp_over_t",
+            "md_s_nn_over_n_error",
+            "md_s_nt_over_t_error",
+            "md_s_tt_n_over_t2_error",
+            "md_s_par_over_t_error",
+            "md_s_perp_over_t_error",
         ];
         let rows =
             s.k.iter()
                 .zip(s.md.iter().zip(&s.theory))
-                .map(|(k, (m, t))| {
+                .enumerate()
+                .map(|(i, (k, (m, t)))| {
                     let mut r = vec![k.to_string()];
                     r.extend(m.iter().map(|v| v.to_string()));
                     r.extend(t.iter().map(|v| v.to_string()));
+                    let errors = s.md_error.get(i).copied().unwrap_or([None; 5]);
+                    r.extend(
+                        errors
+                            .iter()
+                            .map(|e| e.map_or("NaN".to_string(), |e| e.to_string())),
+                    );
                     r
                 })
                 .collect();
@@ -1357,8 +1475,8 @@ pub fn markdown(
             s,
             "Largest relative deviation of MD from the default theory for k r < 1 (S_nT: relative to its largest \
              theory value), on the MD wavevector shells k = 2 pi |m| / L averaged in logarithmic bins (width 0.1 in ln k), normalised with the measured T_s. Above k r ~ 0.3 the hydrodynamic theory's S_nn tends to n/f' while the hard-disk S(k) already rises towards its first peak, so the k r < 0.3 row is the fair test. MD \
-             values carry sampling noise (no error bars are estimated for them); the smallest shells are the \
-             noisiest. They come from intruder-free runs (the homogeneous driven fluid).\n"
+             values carry sampling noise (their errors, where the run measured them, are in the CSV and the figure); \
+             the smallest shells are the noisiest. They come from intruder-free runs (the homogeneous driven fluid).\n"
         );
         let _ = writeln!(
             s,
@@ -1378,6 +1496,51 @@ pub fn markdown(
                 let n = c.k.iter().filter(|&&k| k < k_max).count();
                 let cells: Vec<String> = dev.iter().map(|v| format!("{v:.3}")).collect();
                 let _ = writeln!(s, "| {} | {range} | {n} | {} |", c.phi, cells.join(" | "));
+            }
+        }
+        if report
+            .structure
+            .iter()
+            .any(|c| c.variants.iter().any(|v| v.bins > 0))
+        {
+            let _ = writeln!(
+                s,
+                "\nchi^2 of each theory variant against the MD over the bins with k r < 0.3, with the MD's \
+                 standard errors (blocking over samples, docs/md-engine.md, \"Structure-factor errors\"); each \
+                 chi^2 has as many degrees of freedom as bins. The last column names the variant with the lowest \
+                 sum.\n"
+            );
+            let _ = writeln!(
+                s,
+                "| phi | variant | bins | {} | sum | supported |",
+                STRUCTURE_NAMES.join(" | ")
+            );
+            let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+            for c in &report.structure {
+                let total = |v: &StructureVariantFit| v.chi2.iter().sum::<f64>();
+                let best = c
+                    .variants
+                    .iter()
+                    .filter(|v| v.bins > 0)
+                    .min_by(|a, b| total(a).total_cmp(&total(b)))
+                    .map(|v| v.name.clone());
+                for v in c.variants.iter().filter(|v| v.bins > 0) {
+                    let cells: Vec<String> = v.chi2.iter().map(|x| format!("{x:.1}")).collect();
+                    let _ = writeln!(
+                        s,
+                        "| {} | {} | {} | {} | {:.1} | {} |",
+                        c.phi,
+                        v.name,
+                        v.bins,
+                        cells.join(" | "),
+                        total(v),
+                        if best.as_deref() == Some(v.name.as_str()) {
+                            "yes"
+                        } else {
+                            ""
+                        }
+                    );
+                }
             }
         }
         let _ = writeln!(s, "\nAt the smallest shells:\n");

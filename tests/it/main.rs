@@ -2,6 +2,7 @@
 
 mod common;
 mod docs;
+mod elastic;
 mod figures;
 mod forces;
 mod geometry;
