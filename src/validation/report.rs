@@ -134,6 +134,23 @@ pub struct StructureComparison {
     /// Per theory variant of [`STRUCTURE_VARIANTS`]: `chi^2` of each structure factor over the bins with
     /// `k r < 0.3` and measured errors.
     pub variants: Vec<StructureVariantFit>,
+    /// The plan's reference pair from these structure factors ([`super::from_structure`]), beside the theory
+    /// (filled by [`build_report`]).
+    pub pair_force: Option<PairFromStructure>,
+}
+
+/// The reference-pair force from measured structure factors, beside the theory's and the MD's (T_0/r, at the
+/// measured `T_s`).
+#[derive(Debug, Clone, Serialize)]
+pub struct PairFromStructure {
+    /// From the MD `S_nn`, `S_nT` (the plan's model otherwise).
+    pub from_md_structure: f64,
+    /// Its standard error from the MD errors (`None`: the bins carry none).
+    pub from_md_structure_error: Option<f64>,
+    /// The plan's model with its own structure factors.
+    pub theory: f64,
+    /// The MD pair force of this run at the same phi, `(mean, standard error)`, if it has one.
+    pub md: Option<(f64, f64)>,
 }
 
 /// One theory variant against the MD structure factors of a point.
@@ -415,6 +432,7 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
         max_relative_deviation_hydrodynamic: hydrodynamic,
         md_error,
         variants,
+        pair_force: None,
     }))
 }
 
@@ -857,6 +875,28 @@ pub fn build_report(
         if let Some(s) = compare_structure(p)? {
             structure.push(s);
         }
+    }
+    // The reference pair from each measured S(k), beside the theory and this run's MD pair at that phi.
+    let configuration = plan.pair()?;
+    for s in &mut structure {
+        let options = plan.model_options();
+        let (at_t0, error) = super::from_structure::pair_force_from_structure(
+            s,
+            &configuration,
+            plan.alpha,
+            &options,
+        )?;
+        let theory = pair_force_at(&configuration, s.phi, plan.alpha, &options)?;
+        let t = s.temperature_ratio;
+        s.pair_force = Some(PairFromStructure {
+            from_md_structure: at_t0 * t,
+            from_md_structure_error: error.map(|e| e * t),
+            theory: theory * t,
+            md: pairs
+                .iter()
+                .find(|p: &&PairComparison| (p.phi - s.phi).abs() < 1e-12)
+                .map(|p| (p.md.mean, p.md.standard_error)),
+        });
     }
     for p in outcome
         .points
@@ -1539,6 +1579,34 @@ pub fn markdown(
                         } else {
                             ""
                         }
+                    );
+                }
+            }
+        }
+        if report.structure.iter().any(|c| c.pair_force.is_some()) {
+            let _ = writeln!(
+                s,
+                "\nThe reference pair (D = {} r, L = {} r, R = {} r) from these structure factors: g(k) with the \
+                 MD's S_nn and S_nT for k r <= 0.25, the theory's from 0.35, blended between (docs/md-engine.md, \
+                 \"Forces from measured structure factors\"); its error from 32 draws within the MD errors. \
+                 Forces in T_0/r at the measured T_s.\n",
+                plan.distance, plan.box_side, plan.radius
+            );
+            let _ = writeln!(
+                s,
+                "| phi | F_AB from MD S(k) | F_AB theory | MD F_AB (this run) |\n|---|---|---|---|"
+            );
+            for c in &report.structure {
+                if let Some(f) = &c.pair_force {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {:+.4}{} | {:+.4} | {} |",
+                        c.phi,
+                        f.from_md_structure,
+                        f.from_md_structure_error
+                            .map_or(String::new(), |e| format!(" +- {e:.4}")),
+                        f.theory,
+                        f.md.map_or("none".to_string(), |(m, e)| format!("{m:+.4} +- {e:.4}"))
                     );
                 }
             }
