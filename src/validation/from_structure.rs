@@ -84,6 +84,37 @@ impl RadialIntegrand for MeasuredIntegrand<'_> {
     }
 }
 
+/// The structure factors an `md` run measured (`folder/summary.json`), binned and normalised as `validate` bins
+/// them ([`super::report::compare_structure_factors`]), with the run's `phi`, `alpha` and `T_s/T_0`.
+///
+/// # Errors
+/// A folder without a readable `summary.json`, or a run that sampled no structure factors.
+pub fn structure_of_run(folder: &std::path::Path) -> Result<(StructureComparison, f64)> {
+    #[derive(serde::Deserialize)]
+    struct Summary {
+        results: crate::md::Results,
+    }
+    let path = folder.join("summary.json");
+    let summary: Summary = crate::io::checkpoint::load_json(&path)?;
+    let r = summary.results;
+    if r.structure.k.is_empty() || r.structure.samples == 0 {
+        return Err(crate::error::Error::invalid(
+            "structure",
+            format!(
+                "{}: the run sampled no structure factors (its `samples` was 0)",
+                path.display()
+            ),
+        ));
+    }
+    let comparison = super::report::compare_structure_factors(
+        r.packing_fraction,
+        r.restitution,
+        r.temperature_ratio.mean,
+        &r.structure,
+    )?;
+    Ok((comparison, r.restitution))
+}
+
 /// The pair force (T_0/r, at `T_0`) on `configuration` from the MD structure factors of `structure` (a point at
 /// `alpha = restitution`) under `options`, and its standard error from [`ERROR_DRAWS`] draws within the MD
 /// errors (`None` where the MD bins carry no errors).
@@ -96,6 +127,60 @@ pub fn pair_force_from_structure(
     restitution: f64,
     options: &ModelOptions,
 ) -> Result<(f64, Option<f64>)> {
+    let (value, draws) = with_draws(structure, restitution, options, configuration, &|table| {
+        pair_force(table, configuration)
+    })?;
+    Ok((value, draws.map(|d| spread(&d))))
+}
+
+/// The force `(F_x, F_y)` (T_0/r, at `T_0`) on every intruder of `configuration` from the MD structure factors
+/// of `structure`, with the standard errors of both components from [`ERROR_DRAWS`] draws (`None` without MD
+/// errors).
+///
+/// # Errors
+/// As [`pair_force_from_structure`].
+pub fn forces_from_structure(
+    structure: &StructureComparison,
+    configuration: &Configuration,
+    restitution: f64,
+    options: &ModelOptions,
+) -> Result<(Vec<[f64; 2]>, Option<Vec<[f64; 2]>>)> {
+    let forces = |table: &PressureTable| -> Result<Vec<[f64; 2]>> {
+        Ok(table
+            .forces(configuration)?
+            .iter()
+            .map(|f| f.force)
+            .collect())
+    };
+    let (value, draws) = with_draws(structure, restitution, options, configuration, &forces)?;
+    let errors = draws.map(|draws| {
+        (0..value.len())
+            .map(|i| {
+                std::array::from_fn(|c| {
+                    spread(&draws.iter().map(|d| d[i][c]).collect::<Vec<f64>>())
+                })
+            })
+            .collect()
+    });
+    Ok((value, errors))
+}
+
+/// The standard deviation of `values`.
+fn spread(values: &[f64]) -> f64 {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
+
+/// `measure(table)` for the pressure table of the central MD values, and for each of [`ERROR_DRAWS`] draws
+/// within the MD errors (`None` without errors).
+fn with_draws<T>(
+    structure: &StructureComparison,
+    restitution: f64,
+    options: &ModelOptions,
+    configuration: &Configuration,
+    measure: &dyn Fn(&PressureTable) -> Result<T>,
+) -> Result<(T, Option<Vec<T>>)> {
     let point = StatePoint::new(structure.phi, restitution)?;
     let fluid = DrivenFluid::new(&point, options)?;
     if structure.k.is_empty() {
@@ -118,7 +203,7 @@ pub fn pair_force_from_structure(
         0.0
     };
     let log_k: Vec<f64> = structure.k.iter().map(|k| k.ln()).collect();
-    let force = |values: Vec<[f64; 2]>| -> Result<f64> {
+    let evaluate = |values: Vec<[f64; 2]>| -> Result<T> {
         let integrand = MeasuredIntegrand {
             fluid: &fluid,
             log_k: log_k.clone(),
@@ -134,10 +219,10 @@ pub fn pair_force_from_structure(
             TableSettings::default(),
         )?
         .with_geometry(options.geometry);
-        pair_force(&table, configuration)
+        measure(&table)
     };
     let central: Vec<[f64; 2]> = structure.md.iter().map(|m| [m[0], m[1]]).collect();
-    let value = force(central.clone())?;
+    let value = evaluate(central.clone())?;
     let errors: Option<Vec<[f64; 2]>> = structure
         .md_error
         .iter()
@@ -153,15 +238,16 @@ pub fn pair_force_from_structure(
             .iter()
             .zip(&errors)
             .map(|(c, e)| {
-                let (a, b): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
+                let (a, b): (f64, f64) = (
+                    StandardNormal.sample(&mut rng),
+                    StandardNormal.sample(&mut rng),
+                );
                 [c[0] + e[0] * a, c[1] + e[1] * b]
             })
             .collect();
-        draws.push(force(values)?);
+        draws.push(evaluate(values)?);
     }
-    let mean = draws.iter().sum::<f64>() / draws.len() as f64;
-    let var = draws.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (draws.len() - 1) as f64;
-    Ok((value, Some(var.sqrt())))
+    Ok((value, Some(draws)))
 }
 
 #[cfg(test)]

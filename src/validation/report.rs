@@ -323,9 +323,23 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
     let Some(s) = &point.structure else {
         return Ok(None);
     };
-    let state = StatePoint::new(point.phi, point.alpha)?;
+    compare_structure_factors(point.phi, point.alpha, point.temperature_ratio.mean, s).map(Some)
+}
+
+/// Compare measured structure factors `s` (an MD run at `(phi, alpha)` with steady temperature ratio
+/// `temperature_ratio` = `T_s/T_0`) with the theory, in log bins (see [`compare_structure`]).
+///
+/// # Errors
+/// An invalid state point.
+pub fn compare_structure_factors(
+    phi: f64,
+    alpha: f64,
+    temperature_ratio: f64,
+    s: &crate::md::StructureFactors,
+) -> Result<StructureComparison> {
+    let state = StatePoint::new(phi, alpha)?;
     let fluid = DrivenFluid::new(&state, &ModelOptions::default())?;
-    let t = point.temperature_ratio.mean;
+    let t = temperature_ratio;
     let n = state.number_density();
     // Average the shells in logarithmic bins of width 0.1 in ln k (single shells hold few wavevectors and are
     // noisy); the theory is evaluated at each bin's mean k.
@@ -422,8 +436,8 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
     };
     let max_rel = deviation(1.0);
     let hydrodynamic = deviation(HYDRODYNAMIC_K);
-    Ok(Some(StructureComparison {
-        phi: point.phi,
+    Ok(StructureComparison {
+        phi,
         temperature_ratio: t,
         k: ks,
         md,
@@ -433,7 +447,7 @@ pub fn compare_structure(point: &PointOutcome) -> Result<Option<StructureCompari
         md_error,
         variants,
         pair_force: None,
-    }))
+    })
 }
 
 fn verdict(md: &SeriesStatistics, theory: &[TheoryValue]) -> String {
