@@ -133,6 +133,9 @@ pub fn pair_force_from_structure(
     Ok((value, draws.map(|d| spread(&d))))
 }
 
+/// Per intruder `(F_x, F_y)`, and per intruder the standard errors of both components (`None` without MD errors).
+pub type ForcesWithErrors = (Vec<[f64; 2]>, Option<Vec<[f64; 2]>>);
+
 /// The force `(F_x, F_y)` (T_0/r, at `T_0`) on every intruder of `configuration` from the MD structure factors
 /// of `structure`, with the standard errors of both components from [`ERROR_DRAWS`] draws (`None` without MD
 /// errors).
@@ -144,7 +147,7 @@ pub fn forces_from_structure(
     configuration: &Configuration,
     restitution: f64,
     options: &ModelOptions,
-) -> Result<(Vec<[f64; 2]>, Option<Vec<[f64; 2]>>)> {
+) -> Result<ForcesWithErrors> {
     let forces = |table: &PressureTable| -> Result<Vec<[f64; 2]>> {
         Ok(table
             .forces(configuration)?
