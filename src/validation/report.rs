@@ -1032,8 +1032,19 @@ fn force_figure(plan: &ValidationPlan, report: &ValidationReport, path: &Path) -
 }
 
 fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
+    let panels = structure_panels(&report.structure);
+    if panels.is_empty() {
+        return Ok(());
+    }
+    let width = 80 + 720 * panels.len() as u32;
+    render(path, &panels, (width, 640))
+}
+
+/// The panels of `structure.png`: per structure point, each normalised factor as a theory line and MD markers
+/// (with error bars where the run measured them).
+pub fn structure_panels(structure: &[StructureComparison]) -> Vec<Panel> {
     let mut panels = Vec::new();
-    for s in &report.structure {
+    for s in structure {
         let mut panel = Panel::new(
             if s.md_error.iter().flatten().any(Option::is_some) {
                 format!("phi = {}: MD (+- 1 sigma) against theory (lines)", s.phi)
@@ -1084,11 +1095,7 @@ fn structure_figure(report: &ValidationReport, path: &Path) -> Result<()> {
         }
         panels.push(panel);
     }
-    if panels.is_empty() {
-        return Ok(());
-    }
-    let width = 80 + 720 * panels.len() as u32;
-    render(path, &panels, (width, 640))
+    panels
 }
 
 fn write_csv(

@@ -114,3 +114,40 @@ fn map_legends_list_the_interfaces_drawn_solid_or_dashed() {
         }
     }
 }
+
+#[test]
+fn structure_figure_legend_lists_theory_and_md_and_every_md_point_has_an_error_bar() {
+    use grancasimir::validation::report::{compare_structure, structure_panels};
+    use grancasimir::validation::RunFolder;
+    // The recorded structure run of figures/validation-structure.png.
+    let folder = RunFolder::new("data/validation/structure", 0.0);
+    let mut comparisons = Vec::new();
+    for label in ["bulk-0.24", "bulk-0.66"] {
+        let point = folder.load_finished(label).unwrap().unwrap();
+        comparisons.push(compare_structure(&point).unwrap().unwrap());
+    }
+    let panels = structure_panels(&comparisons);
+    assert_eq!(panels.len(), 2);
+    for panel in &panels {
+        let entries = panel.legend_entries();
+        // Five factors, each a theory line and MD points, each listed once as drawn.
+        assert_eq!(entries.len(), 10, "{}", panel.title);
+        for (entry, series) in entries.iter().zip(panel.series.iter()) {
+            assert_eq!(entry.label, series.label);
+            assert_eq!(entry.stroke, series.stroke(), "{}", entry.label);
+        }
+        for s in panel.series.iter().filter(|s| s.label.ends_with("MD")) {
+            assert_eq!(s.stroke(), Stroke::MarkersWithErrors, "{}", s.label);
+            let bars = &s.errors.as_ref().unwrap()[0];
+            assert_eq!(bars.len(), s.segments[0].len());
+            assert!(
+                bars.iter().all(|e| e[1].is_finite() && e[1] > 0.0),
+                "{}",
+                s.label
+            );
+        }
+        for s in panel.series.iter().filter(|s| s.label.ends_with("theory")) {
+            assert_eq!(s.stroke(), Stroke::Solid, "{}", s.label);
+        }
+    }
+}
