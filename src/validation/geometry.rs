@@ -261,7 +261,7 @@ pub fn md_folder_points(dir: &Path) -> Result<Vec<ForcePoint>> {
 
 /// The columns `F_x_<name>, F_y_<name>` for every name, then `T_s_over_T_0`, of an interval log (rows that
 /// do not parse, such as a line cut by an interruption, end the log).
-fn read_columns(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>> {
+pub(crate) fn read_columns(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>> {
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .from_path(path)

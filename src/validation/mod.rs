@@ -15,6 +15,7 @@
 //!   (docs/theory.md 6.3), so the theory value in `T_0/r` is multiplied by `T_s/T_0`.
 
 pub mod elastic;
+pub mod estimators;
 pub mod from_structure;
 pub mod geometry;
 pub mod plan;

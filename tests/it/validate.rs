@@ -427,3 +427,41 @@ fn triples_take_the_pair_forces_from_reference_folders() {
     );
     let _ = std::fs::remove_dir_all(base);
 }
+
+/// The estimator table of the recorded pair runs (`data/validation/estimators.md`): printed with
+/// `cargo test --release --test it estimator_table -- --nocapture`. The antisymmetric combination is the cheapest
+/// of the three, and merging intervals (a longer tau) leaves its error within 15 %.
+#[test]
+fn estimator_table_of_the_recorded_pair_runs() {
+    use grancasimir::validation::estimators::{markdown, pair_estimators};
+    use std::path::Path;
+    for (dir, label) in [
+        ("data/validation/kick-rate/per-disk-1", "pair-0.24"),
+        ("data/validation/long-pair-0.66", "pair-0.66"),
+    ] {
+        let point: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(format!("{dir}/points/{label}.json")).unwrap(),
+        )
+        .unwrap();
+        let collisions = point["collisions"].as_u64().unwrap();
+        let logs: Vec<String> = (0..2)
+            .map(|k| format!("{dir}/points/{label}/replica-{k}.csv"))
+            .collect();
+        let paths: Vec<&Path> = logs.iter().map(Path::new).collect();
+        let (rows, correlation) = pair_estimators(&paths, collisions).unwrap();
+        println!(
+            "{dir} ({label}), {collisions} collisions; A-B correlation of F_x {correlation:+.3}\n\n{}",
+            markdown(&rows, 2)
+        );
+        let cost = |i: usize| rows[i].error_per_1e9_collisions;
+        assert!(cost(2) <= cost(0).min(cost(1)), "{rows:?}");
+        for merged in &rows[3..] {
+            assert!(
+                (merged.error / rows[2].error - 1.0).abs() < 0.15,
+                "{merged:?}"
+            );
+        }
+        // Same data, same mean, whatever the grouping (up to the intervals a group leaves out).
+        assert!((rows[3].mean - rows[2].mean).abs() < 3.0 * rows[2].error);
+    }
+}
