@@ -83,6 +83,14 @@ fn legends_list_what_is_drawn_and_md_points_carry_error_bars() {
     assert!(md_series("fig2-control-parameters", 0) >= 1);
     assert!(md_series("fig3-triples", 0) >= 1 && md_series("fig3-triples", 1) >= 1);
     assert!(out.files.iter().any(|f| f.ends_with("fig1b-md.csv")));
+    // Every CSV it wrote loads cleanly (one field count, typed columns).
+    for file in out
+        .files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "csv"))
+    {
+        crate::csv_files::check_csv(file).unwrap();
+    }
     let _ = std::fs::remove_dir_all(out_dir);
 }
 

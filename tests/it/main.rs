@@ -1,6 +1,7 @@
 //! The one integration-test binary: public API and the real binary.
 
 mod common;
+mod csv_files;
 mod docs;
 mod elastic;
 mod figures;
