@@ -28,7 +28,10 @@
 //! * [`theory`]: equation of state, Enskog transport, fluctuating hydrodynamics, structure factors, forces.
 //! * [`md`]: the event-driven MD engine (independent of [`theory`]).
 //! * [`math`]: small dense solves, quadrature, root finding.
-//! * [`io`], [`plot`]: files and figures. [`cli`]: the command line.
+//! * [`io`], [`plot`]: files and figures.
+//! * [`study`]: the studies (phase slices, force fields, sweeps, `reproduce`): validated settings, computation,
+//!   typed results and their files, between the library and the command line.
+//! * [`cli`]: the command line: clap definitions, printing, one study call per command.
 
 /// The git commit this build was made from (short hash; "unknown" when built outside a git checkout).
 pub const BUILD_COMMIT: &str = env!("GRANCASIMIR_COMMIT");
@@ -41,6 +44,7 @@ pub mod math;
 pub mod md;
 pub mod plot;
 pub mod state_point;
+pub mod study;
 pub mod theory;
 pub mod units;
 

@@ -9,10 +9,14 @@
 //! Units (the library's reduced units): lengths in the small-disk radius r, temperatures in T_0, forces in T_0/r,
 //! 2D pressures in T_0/r^2, wavenumbers in 1/r, MD time in r sqrt(m/T_0).
 
-use grancasimir::cli::force::{ModelFlags, ModelSwitchFlags, Resolved};
-use grancasimir::cli::{field, md as md_cli, phase, structure as structure_cli};
+use grancasimir::cli::md as md_cli;
 use grancasimir::io::config::{ConfigFile, StateOverrides};
 use grancasimir::md::{IntervalRecord, KickSchedule, Simulation};
+use grancasimir::study::model::{ModelOverrides, ModelSwitches, Resolved};
+use grancasimir::study::parse::{self, Named};
+use grancasimir::study::progress::Silent;
+use grancasimir::study::structure::{self as structure_study, StructureRow};
+use grancasimir::study::{field, phase};
 use grancasimir::theory::casimir::{self, IntruderForce, PressureTable};
 use grancasimir::theory::maps::phase::{InterfacePoint, Plane};
 use grancasimir::theory::{
@@ -43,9 +47,9 @@ fn lib_err(e: Error) -> PyErr {
 }
 
 /// An error of the command-line layer (with context) as a Python exception, with the text the binary prints after
-/// `error: ` ([`grancasimir::cli::error_chain`]).
+/// `error: ` ([`grancasimir::study::error_chain`]).
 fn any_err(e: anyhow::Error) -> PyErr {
-    let text = grancasimir::cli::error_chain(&e);
+    let text = grancasimir::study::error_chain(&e);
     let io_kind = e.chain().find_map(|c| match c.downcast_ref::<Error>() {
         Some(Error::Io { source, .. }) => Some(source.kind()),
         _ => c.downcast_ref::<std::io::Error>().map(|s| s.kind()),
@@ -77,6 +81,16 @@ fn enum_name<T: clap::ValueEnum>(value: &T) -> String {
     value
         .to_possible_value()
         .map_or_else(String::new, |p| p.get_name().to_string())
+}
+
+/// A value of one of the study layer's settings enums, by the name the command line uses.
+fn parse_named<T: Named>(name: &str, value: &str) -> PyResult<T> {
+    T::from_name(value).ok_or_else(|| {
+        lib_err(Error::invalid(
+            name,
+            format!("`{value}` is not one of {}", T::names()),
+        ))
+    })
 }
 
 /// A command-line parser's message (`--grid`, `--phi-range`, ...) as an error naming the parameter.
@@ -368,7 +382,7 @@ fn point_argument(
 }
 
 fn structure_default_alpha() -> f64 {
-    grancasimir::cli::state::DEFAULT_RESTITUTION
+    grancasimir::study::state::DEFAULT_RESTITUTION
 }
 
 /// The homogeneous driven state of one state point (docs/theory.md sections 2-5, the table of
@@ -459,18 +473,21 @@ fn structure<'py>(
     let ks: Vec<f64> = match &k {
         Some(k) => k.as_array().iter().copied().collect(),
         None => grancasimir::math::grid::log_grid(
-            structure_cli::DEFAULT_K_MIN,
-            structure_cli::DEFAULT_K_MAX,
-            structure_cli::DEFAULT_POINTS,
+            structure_study::DEFAULT_K_MIN,
+            structure_study::DEFAULT_K_MAX,
+            structure_study::DEFAULT_POINTS,
         )
         .map_err(lib_err)?,
     };
-    structure_cli::check_wavenumbers(&ks, "--k").map_err(lib_err)?;
+    structure_study::check_wavenumbers(&ks, "--k").map_err(lib_err)?;
     let fluid = DrivenFluid::new(&point, &options).map_err(lib_err)?;
-    let rows: Vec<Vec<f64>> =
-        py.detach(|| ks.iter().map(|&k| structure_cli::row(&fluid, k)).collect());
+    let rows: Vec<[f64; 8]> = py.detach(|| {
+        ks.iter()
+            .map(|&k| StructureRow::of(&fluid, k).values())
+            .collect()
+    });
     let d = PyDict::new(py);
-    for (c, name) in structure_cli::COLUMNS.iter().enumerate() {
+    for (c, name) in structure_study::COLUMNS.iter().enumerate() {
         let column: Vec<f64> = rows.iter().map(|r| r[c]).collect();
         d.set_item(*name, PyArray1::from_vec(py, column))?;
     }
@@ -540,7 +557,7 @@ impl PyConfiguration {
         let file = ConfigFile::load(&path).map_err(lib_err)?;
         let radius = file.radius.unwrap_or(1.0);
         let configuration =
-            grancasimir::cli::force::configuration_of(&file, &path, radius).map_err(any_err)?;
+            grancasimir::study::model::configuration_of(&file, &path, radius).map_err(any_err)?;
         Ok(PyConfiguration {
             configuration,
             file,
@@ -931,12 +948,9 @@ fn nonadditivity<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let report = py.detach(|| {
         let resolved = resolve(config, phi, alpha, temperature, model, geometry)?;
-        let index = grancasimir::cli::nonadditivity::intruder_index(
-            &resolved.configuration,
-            "--target",
-            target,
-        )
-        .map_err(any_err)?;
+        let index =
+            grancasimir::study::model::intruder_index(&resolved.configuration, "--target", target)
+                .map_err(any_err)?;
         casimir::nonadditivity(&resolved.table, &resolved.configuration, index).map_err(lib_err)
     })?;
     let d = PyDict::new(py);
@@ -1136,13 +1150,13 @@ fn interface_dict<'py>(
 /// `(a, b)` through the command line's parser of `--NAME-range a,b`.
 fn range_argument(name: &str, range: Option<(f64, f64)>) -> PyResult<Option<(f64, f64)>> {
     range
-        .map(|(a, b)| phase::parse_range(&format!("{a},{b}")).map_err(parse_err(name)))
+        .map(|(a, b)| parse::parse_range(&format!("{a},{b}")).map_err(parse_err(name)))
         .transpose()
 }
 
 /// `(nx, ny)` through the command line's parser of `--grid NXxNY`.
-fn grid_argument(grid: (i64, i64)) -> PyResult<phase::GridSize> {
-    phase::parse_grid(&format!("{}x{}", grid.0, grid.1)).map_err(parse_err("grid"))
+fn grid_argument(grid: (i64, i64)) -> PyResult<parse::GridSize> {
+    parse::parse_grid(&format!("{}x{}", grid.0, grid.1)).map_err(parse_err("grid"))
 }
 
 /// A phase-diagram slice of the sign of the pair force F_AB of the reference geometry (SSW12 Fig. 4; as
@@ -1191,7 +1205,7 @@ fn phase_slice<'py>(
                 Ok(text) => text,
                 Err(_) => format!("{}={}", pf.key(), f.extract::<f64>()?),
             };
-            Some(phase::parse_fixed(&text).map_err(parse_err("fixed"))?)
+            Some(parse::parse_fixed(&text).map_err(parse_err("fixed"))?)
         }
     };
     let options = options_of(model, geometry, ModelOptions::default())?;
@@ -1201,7 +1215,7 @@ fn phase_slice<'py>(
             "the phase slice has no Sonine switch (as `grancasimir phase`); use Model(sonine=False)",
         )));
     }
-    let args = phase::Args {
+    let args = phase::PhaseSettings {
         plane,
         fixed,
         grid: Some(grid_argument(grid)?),
@@ -1214,9 +1228,9 @@ fn phase_slice<'py>(
         box_side,
         radius,
         tolerance,
-        quadrature: parse_enum("quadrature", quadrature)?,
-        model: switch_flags(&options),
-        ..phase::Args::default()
+        quadrature: parse_named("quadrature", quadrature)?,
+        model: ModelSwitches::of(&options),
+        ..phase::PhaseSettings::default()
     };
     let output = py.detach(|| phase::execute(&args)).map_err(any_err)?;
     let slice = &output.slice;
@@ -1245,18 +1259,6 @@ fn phase_slice<'py>(
     d.set_item("surface", surface)?;
     d.set_item("model", PyModel { options })?;
     Ok(d)
-}
-
-/// The command line's switch flags that give `options` (whose transport set and Sonine switch are the defaults).
-fn switch_flags(options: &ModelOptions) -> ModelSwitchFlags {
-    ModelSwitchFlags {
-        model: Some(options.k_dependence),
-        normalisation: Some(options.normalisation),
-        no_subtract_equilibrium: !options.subtract_equilibrium,
-        kick_t_noise: options.kick_temperature_noise,
-        mean_free_path: Some(options.mean_free_path),
-        geometry: Some(options.geometry),
-    }
 }
 
 // ------------------------------------------------------------------------------------------------ force field
@@ -1307,24 +1309,24 @@ fn force_field<'py>(
     let config = config_object.get();
     let window = window
         .map(|(x0, x1, y0, y1)| {
-            field::parse_window(&format!("{x0},{x1},{y0},{y1}")).map_err(parse_err("range"))
+            parse::parse_window(&format!("{x0},{x1},{y0},{y1}")).map_err(parse_err("range"))
         })
         .transpose()?;
-    let args = field::Args {
+    let args = field::FieldSettings {
         config: config
             .source_path()
             .map_or_else(|| PathBuf::from("<python>"), Path::to_path_buf),
-        flags: ModelFlags {
+        model: ModelOverrides {
             phi,
             alpha,
             temperature,
-            switches: ModelSwitchFlags::default(),
+            switches: ModelSwitches::default(),
         },
         test_radius,
         exclusion_factor,
         grid: Some(grid_argument(grid)?),
         range: window,
-        trajectories: parse_enum("trajectories", trajectories)?,
+        trajectories: parse_named("trajectories", trajectories)?,
         seeds,
         ring_radius,
         ring_count,
@@ -1336,7 +1338,7 @@ fn force_field<'py>(
     };
     let (output, resolved) = py.detach(|| -> PyResult<_> {
         let resolved = resolve(config, phi, alpha, temperature, model, geometry)?;
-        let output = field::execute_with(&args, &resolved).map_err(any_err)?;
+        let output = field::execute_with(&args, &resolved, &Silent).map_err(any_err)?;
         Ok((output, resolved))
     })?;
     let map = &output.map;
@@ -1449,7 +1451,7 @@ fn force_field<'py>(
 }
 
 /// The window of a computed field: the grid's extent (the window given or the default one).
-fn output_window(args: &field::Args, output: &field::FieldOutput) -> [f64; 4] {
+fn output_window(args: &field::FieldSettings, output: &field::FieldOutput) -> [f64; 4] {
     args.range.unwrap_or_else(|| {
         let g = &output.map.grid;
         [
@@ -1728,7 +1730,7 @@ impl PyConfiguration {
 fn _grancasimir(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("BUILD_COMMIT", grancasimir::BUILD_COMMIT)?;
-    m.add("CONVENTIONS", grancasimir::cli::force::CONVENTIONS)?;
+    m.add("CONVENTIONS", grancasimir::study::model::CONVENTIONS)?;
     m.add_class::<PyStatePoint>()?;
     m.add_class::<PyModel>()?;
     m.add_class::<PyConfiguration>()?;

@@ -1,9 +1,12 @@
-//! Command-line interface: clap definitions and the commands. The only module that prints.
+//! Command-line interface: clap definitions, flags turned once into the settings of [`crate::study`], one call
+//! into a study per command, and the printing. The only module that prints. Commands do not import each other:
+//! flags shared by several commands live in [`flags`].
 
 use clap::{Parser, Subcommand};
 
 pub mod bench;
 pub mod field;
+pub mod flags;
 pub mod force;
 pub mod md;
 pub mod nonadditivity;
@@ -12,6 +15,8 @@ pub mod reproduce;
 pub mod state;
 pub mod structure;
 pub mod validate;
+
+pub use crate::study::error_chain;
 
 /// grancasimir: fluctuation-induced forces between intruders in a randomly driven granular fluid.
 ///
@@ -72,22 +77,4 @@ pub fn print_warnings(warnings: &[String]) {
     for w in warnings {
         eprintln!("warning: {w}");
     }
-}
-
-/// The error and its causes, `: `-separated, leaving out a cause whose text the message already contains
-/// (the crate's own errors name their source in their message, as `I/O error on PATH: SOURCE`): what the binary
-/// prints after `error: `.
-pub fn error_chain(e: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in e.chain() {
-        let part = cause.to_string();
-        if text.contains(&part) {
-            continue;
-        }
-        if !text.is_empty() {
-            text.push_str(": ");
-        }
-        text.push_str(&part);
-    }
-    text
 }

@@ -1,11 +1,12 @@
-//! The `nonadditivity` command: the force on a target intruder against the vector sum of its pair forces, each
-//! pair computed alone in the same box (SSW12 Fig. 3; docs/theory.md section 6.5), optionally swept over the x
-//! position of another intruder.
+//! The `nonadditivity` command: the force on a target intruder against the vector sum of its pair forces
+//! (SSW12 Fig. 3; docs/theory.md section 6.5), optionally swept over the x position of another intruder
+//! ([`crate::study::nonadditivity`]).
 
-use crate::cli::force::{write_csv, ModelFlags};
-use crate::geometry::chords::Axis;
-use crate::theory::casimir::{nonadditivity, sweep_position, Nonadditivity};
-use anyhow::Context;
+use crate::cli::flags::ModelFlags;
+use crate::study::nonadditivity::{
+    compute, prepare, write, NonadditivityResult, NonadditivitySettings, Sweep,
+};
+use crate::theory::casimir::Nonadditivity;
 use std::path::PathBuf;
 
 /// Arguments of `grancasimir nonadditivity`.
@@ -37,6 +38,24 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
+impl Args {
+    /// The settings of the study.
+    pub fn settings(&self) -> NonadditivitySettings {
+        NonadditivitySettings {
+            config: self.config.clone(),
+            target: self.target.clone(),
+            sweep: self.sweep_x.as_ref().map(|name| Sweep {
+                intruder: name.clone(),
+                from: self.from.unwrap_or_default(),
+                to: self.to.unwrap_or_default(),
+                points: self.points,
+            }),
+            model: self.flags.overrides(),
+            out: self.out.clone(),
+        }
+    }
+}
+
 fn print_report(report: &Nonadditivity) {
     let row = |label: &str, f: [f64; 2]| {
         println!(
@@ -64,130 +83,37 @@ fn print_report(report: &Nonadditivity) {
     );
 }
 
-/// Run `grancasimir nonadditivity`.
-pub fn run(args: Args) -> anyhow::Result<()> {
-    let resolved = args.flags.resolve(&args.config)?;
-    crate::cli::print_warnings(&resolved.warnings);
-    let configuration = &resolved.configuration;
-    let target = intruder_index(configuration, "--target", &args.target)?;
-    let mut header = resolved.header_lines(&args.config);
-    for line in &header[1..] {
-        println!("{line}");
-    }
-    header.push(format!(
-        "target: {}; e = |sum of pair forces - full force| / |first pair force|, pairs computed alone in the same box",
-        args.target
-    ));
-    match &args.sweep_x {
-        None => {
-            let report = nonadditivity(&resolved.table, configuration, target)?;
-            print_report(&report);
-            if let Some(out) = &args.out {
-                let mut rows = vec![term_row("full", report.full)];
-                for pair in &report.pairs {
-                    rows.push(term_row(&format!("pair-{}", pair.partner), pair.force));
-                }
-                rows.push(term_row("pair-sum", report.pair_sum));
-                header.push(format!("nonadditivity e = {}", report.deviation));
-                write_csv(out, &header, &["term", "f_x", "f_y", "f_abs"], &rows)?;
-                println!("wrote {}", out.display());
-            }
-        }
-        Some(name) => {
-            let moved = intruder_index(configuration, "--sweep-x", name)?;
-            let (from, to) = (args.from.unwrap_or_default(), args.to.unwrap_or_default());
-            if args.points < 2 {
-                anyhow::bail!(
-                    "--points {} is out of range: expected at least 2",
-                    args.points
-                );
-            }
-            let positions: Vec<f64> = (0..args.points)
-                .map(|i| from + (to - from) * i as f64 / (args.points - 1) as f64)
-                .collect();
-            let sweep = sweep_position(
-                &resolved.table,
-                configuration,
-                target,
-                moved,
-                Axis::X,
-                &positions,
-                resolved.point.disk_radius(),
-            )?;
-            let column = format!("x_{name}");
+fn print_result(result: &NonadditivityResult) {
+    match result {
+        NonadditivityResult::Comparison(report) => print_report(report),
+        NonadditivityResult::Sweep { column, rows } => {
             println!(
                 "{column:>10} {:>14} {:>14} {:>14} {:>14} {:>10}",
                 "full_x", "full_y", "pair_sum_x", "pair_sum_y", "e"
             );
-            let mut rows = Vec::with_capacity(sweep.len());
-            for (x, report) in &sweep {
+            for r in rows {
                 println!(
-                    "{x:>10.4} {:>+14.7} {:>+14.7} {:>+14.7} {:>+14.7} {:>10.6}",
-                    report.full[0],
-                    report.full[1],
-                    report.pair_sum[0],
-                    report.pair_sum[1],
-                    report.deviation
+                    "{:>10.4} {:>+14.7} {:>+14.7} {:>+14.7} {:>+14.7} {:>10.6}",
+                    r.x, r.full[0], r.full[1], r.pair_sum[0], r.pair_sum[1], r.deviation
                 );
-                rows.push(
-                    [
-                        *x,
-                        report.full[0],
-                        report.full[1],
-                        report.pair_sum[0],
-                        report.pair_sum[1],
-                        report.deviation,
-                    ]
-                    .iter()
-                    .map(|v| v.to_string())
-                    .collect(),
-                );
-            }
-            if let Some(out) = &args.out {
-                write_csv(
-                    out,
-                    &header,
-                    &[&column, "full_x", "full_y", "pair_sum_x", "pair_sum_y", "e"],
-                    &rows,
-                )?;
-                println!("wrote {}", out.display());
             }
         }
     }
+}
+
+/// Run `grancasimir nonadditivity`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let settings = args.settings();
+    let prepared = prepare(&settings)?;
+    crate::cli::print_warnings(&prepared.resolved.warnings);
+    for line in &prepared.resolved.header_lines(&settings.config)[1..] {
+        println!("{line}");
+    }
+    let result = compute(&settings, &prepared)?;
+    print_result(&result);
+    if let Some(out) = &settings.out {
+        write(out, &prepared, &result)?;
+        println!("wrote {}", out.display());
+    }
     Ok(())
-}
-
-fn term_row(term: &str, f: [f64; 2]) -> Vec<String> {
-    vec![
-        term.to_string(),
-        f[0].to_string(),
-        f[1].to_string(),
-        f[0].hypot(f[1]).to_string(),
-    ]
-}
-
-/// The index of the intruder named `name`, given as `flag` (`--target`, `--sweep-x`).
-///
-/// # Errors
-/// No intruder of that name (the message lists the names of the configuration).
-pub fn intruder_index(
-    configuration: &crate::Configuration,
-    flag: &str,
-    name: &str,
-) -> anyhow::Result<usize> {
-    configuration.index_of(name).with_context(|| {
-        format!(
-            "{flag} {name}: no intruder of that name (the configuration has {})",
-            names(configuration)
-        )
-    })
-}
-
-fn names(configuration: &crate::Configuration) -> String {
-    configuration
-        .intruders()
-        .iter()
-        .map(|i| i.name.as_str())
-        .collect::<Vec<_>>()
-        .join(", ")
 }

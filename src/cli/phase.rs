@@ -1,109 +1,11 @@
 //! The `phase` command: a phase-diagram slice of the sign of the pair force `F_AB` (SSW12 Fig. 4a-d) in one plane
-//! of `(phi, D_AB, alpha)`, the interface `F_AB = 0` by Brent root finding between grid nodes (docs/theory.md
-//! sections 6.3 and 7.5), dashed interfaces for other values of the fixed parameter, and the interface surface.
+//! of `(phi, D_AB, alpha)` ([`crate::study::phase`]), and a printed summary of its interfaces.
 
-use crate::io::csv_out::write_table;
-use crate::plot::colour::series;
-use crate::plot::heatmap::{draw_heatmap, symmetric_limit, HeatmapFigure, Overlay};
-use crate::theory::casimir::TableSettings;
-use crate::theory::maps::models::ReferencePairModel;
-use crate::theory::maps::phase::{phase_slice, InterfacePoint, Parameter, PhaseSlice, Plane};
-use crate::theory::maps::surface::interface_surface;
-use crate::Error;
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-
-/// `NXxNY`, e.g. `60x60`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct GridSize {
-    /// Nodes along x.
-    pub nx: usize,
-    /// Nodes along y.
-    pub ny: usize,
-}
-
-/// Parse `NXxNY` (both at least 2).
-///
-/// # Errors
-/// A malformed value, or fewer than 2 nodes in a direction.
-pub fn parse_grid(text: &str) -> Result<GridSize, String> {
-    let (a, b) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("`{text}`: expected NXxNY, e.g. 60x60"))?;
-    let nx: usize = a
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}`: NX is not a whole number"))?;
-    let ny: usize = b
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}`: NY is not a whole number"))?;
-    if nx < 2 || ny < 2 {
-        return Err(format!("`{text}`: need at least 2 nodes in each direction"));
-    }
-    Ok(GridSize { nx, ny })
-}
-
-/// Parse `a,b` with `a < b`.
-///
-/// # Errors
-/// A malformed value or `a >= b`.
-pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
-    let values = parse_list(text)?;
-    match values[..] {
-        [a, b] if a < b => Ok((a, b)),
-        [_, _] => Err(format!("`{text}`: the range must be increasing (a < b)")),
-        _ => Err(format!("`{text}`: expected two numbers a,b")),
-    }
-}
-
-/// Parse a comma-separated list of finite numbers.
-///
-/// # Errors
-/// A malformed or non-finite number.
-pub fn parse_list(text: &str) -> Result<Vec<f64>, String> {
-    text.split(',')
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{text}`: `{}` is not a finite number", s.trim()))
-        })
-        .collect()
-}
-
-/// The fixed parameter of a slice, `name=value` with name `phi`, `d` or `alpha`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Fixed {
-    /// Which parameter.
-    pub parameter: Parameter,
-    /// Its value.
-    pub value: f64,
-}
-
-/// Parse `d=30`, `alpha=0.8` or `phi=0.54`.
-///
-/// # Errors
-/// An unknown name or a malformed value.
-pub fn parse_fixed(text: &str) -> Result<Fixed, String> {
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| format!("`{text}`: expected NAME=VALUE, e.g. d=30"))?;
-    let parameter = match name.trim().to_ascii_lowercase().as_str() {
-        "phi" => Parameter::Phi,
-        "d" | "d_ab" => Parameter::D,
-        "alpha" => Parameter::Alpha,
-        other => return Err(format!("`{other}`: the fixed parameter is phi, d or alpha")),
-    };
-    let value = value
-        .trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| format!("`{text}`: the value is not a finite number"))?;
-    Ok(Fixed { parameter, value })
-}
+use crate::cli::flags::{ModelSwitchFlags, TerminalProgress};
+use crate::study::parse::{parse_fixed, parse_grid, parse_range, Fixed, GridSize};
+use crate::study::phase::{self as study, PhaseOutput, PhaseSettings};
+use crate::theory::maps::phase::{InterfacePoint, Plane};
+use std::path::PathBuf;
 
 /// Colour scale of the heatmap.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -115,41 +17,34 @@ pub enum ColourScale {
     Symlog,
 }
 
+impl From<ColourScale> for study::ColourScale {
+    fn from(scale: ColourScale) -> Self {
+        match scale {
+            ColourScale::Percentile => study::ColourScale::Percentile,
+            ColourScale::Symlog => study::ColourScale::Symlog,
+        }
+    }
+}
+
 /// Quadrature of the pressure tables in a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Quadrature {
     /// The default `TableSettings` (about 1e-6 relative).
     Standard,
     /// Coarser nodes for sweeps (see [`sweep_settings`]; accuracy documented there).
+    // The help text names the function of `study::phase`; as a doc link it does not resolve here.
+    #[allow(rustdoc::broken_intra_doc_links)]
     Sweep,
 }
 
-/// The coarser table settings used with `--quadrature sweep` (the default of `phase`): half the `ln k_x` cells and
-/// fewer transverse and surface nodes, about 3.5x faster per table. Measured against [`TableSettings::default`]
-/// over the default 60 x 65 phi-alpha slice at D_AB = 30: the force differs by at most 7.3e-7 T_0/r (3.4e-4 relative
-/// where |F| > 1e-3) and the interface by at most 1.9e-6 in phi (tests/it/maps.rs pins 2e-6 and 1e-5).
-pub fn sweep_settings() -> TableSettings {
-    TableSettings {
-        intervals: 24,
-        nodes_per_interval: 6,
-        transverse_nodes: 48,
-        surface_nodes: 24,
+impl From<Quadrature> for study::Quadrature {
+    fn from(quadrature: Quadrature) -> Self {
+        match quadrature {
+            Quadrature::Standard => study::Quadrature::Standard,
+            Quadrature::Sweep => study::Quadrature::Sweep,
+        }
     }
 }
-
-/// Model switches of `phase` (the state point and geometry are the axes, so only the model flags remain).
-pub use crate::cli::force::ModelSwitchFlags as PhaseModelFlags;
-
-/// Default grid: 60 x 60 nodes.
-pub const DEFAULT_GRID: GridSize = GridSize { nx: 60, ny: 60 };
-/// Default phi range.
-pub const DEFAULT_PHI_RANGE: (f64, f64) = (0.10, 0.68);
-/// Default D_AB range (r); the force vanishes at L/2 = 100.
-pub const DEFAULT_D_RANGE: (f64, f64) = (25.0, 100.0);
-/// Default alpha range.
-pub const DEFAULT_ALPHA_RANGE: (f64, f64) = (0.55, 0.98);
-/// Restitution values of the interface surface (`--surface`).
-pub const DEFAULT_SURFACE_ALPHAS: [f64; 8] = [0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95];
 
 /// Arguments of `grancasimir phase`.
 #[derive(Debug, Clone, clap::Args)]
@@ -210,7 +105,7 @@ pub struct Args {
     pub colour_scale: ColourScale,
     /// Model switches.
     #[command(flatten)]
-    pub model: PhaseModelFlags,
+    pub model: ModelSwitchFlags,
     /// CSV prefix: writes PREFIX-grid.csv, PREFIX-interface.csv (and PREFIX-surface.csv with --surface).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -219,538 +114,47 @@ pub struct Args {
     pub plot: Vec<PathBuf>,
 }
 
-impl Default for Args {
-    fn default() -> Self {
-        Args {
-            plane: Plane::PhiAlpha,
-            fixed: None,
-            grid: None,
-            nx: None,
-            ny: None,
-            phi_range: None,
-            d_range: None,
-            alpha_range: None,
-            rows: None,
-            others: None,
-            surface: false,
-            box_side: 200.0,
-            radius: 10.0,
-            tolerance: 1e-6,
-            quadrature: Quadrature::Sweep,
-            colour_scale: ColourScale::Percentile,
-            model: PhaseModelFlags::default(),
-            out: None,
-            plot: Vec::new(),
-        }
-    }
-}
-
-/// What `phase` computed.
-#[derive(Debug, Clone)]
-pub struct PhaseOutput {
-    /// The slice: grid, forces and the interface (solid line).
-    pub slice: PhaseSlice,
-    /// Interfaces at the other values of the fixed parameter (dashed lines): (value, points).
-    pub other_interfaces: Vec<(f64, Vec<InterfacePoint>)>,
-    /// The force grids (T_0/r) at those values, on the slice's nodes (their interfaces are drawn as contours).
-    pub other_forces: Vec<Vec<Vec<f64>>>,
-    /// Files written (CSV and figure).
-    pub files: Vec<PathBuf>,
-    /// The interface surface (with `--surface`): for each alpha, the phi-d interface points (x = phi, y = d).
-    pub surface: Vec<(f64, Vec<InterfacePoint>)>,
-}
-
-/// The default fixed value of a plane.
-pub fn default_fixed(plane: Plane) -> Fixed {
-    match plane {
-        Plane::PhiAlpha => Fixed {
-            parameter: Parameter::D,
-            value: 30.0,
-        },
-        Plane::PhiD => Fixed {
-            parameter: Parameter::Alpha,
-            value: 0.8,
-        },
-        Plane::DAlpha => Fixed {
-            parameter: Parameter::Phi,
-            value: 0.54,
-        },
-    }
-}
-
-fn default_rows(plane: Plane) -> Vec<f64> {
-    match plane {
-        Plane::PhiAlpha => vec![0.6, 0.7, 0.8, 0.9, 0.95],
-        Plane::PhiD => vec![30.0, 40.0, 50.0, 70.0, 90.0],
-        Plane::DAlpha => Vec::new(),
-    }
-}
-
-fn default_others(plane: Plane) -> Vec<f64> {
-    match plane {
-        Plane::PhiAlpha => vec![40.0, 60.0],
-        Plane::PhiD => vec![0.6, 0.7],
-        Plane::DAlpha => vec![0.5, 0.6],
-    }
-}
-
-/// Uniform nodes on `[a, b]` plus `extra` values inside it, sorted, duplicates (within 1e-12 of the span)
-/// removed.
-pub fn grid_with_rows(range: (f64, f64), n: usize, extra: &[f64]) -> Vec<f64> {
-    let (a, b) = range;
-    let mut v: Vec<f64> = (0..n)
-        .map(|i| {
-            if i + 1 == n {
-                b
-            } else {
-                a + (b - a) * i as f64 / (n - 1).max(1) as f64
-            }
-        })
-        .collect();
-    v.extend(extra.iter().copied().filter(|&e| e >= a && e <= b));
-    v.sort_by(f64::total_cmp);
-    let eps = 1e-12 * (b - a).abs().max(1.0);
-    v.dedup_by(|x, y| (*x - *y).abs() <= eps);
-    v
-}
-
 impl Args {
-    fn fixed_value(&self) -> anyhow::Result<f64> {
-        let (_, _, fixed) = self.plane.parameters();
-        match self.fixed {
-            None => Ok(default_fixed(self.plane).value),
-            Some(f) if f.parameter == fixed => Ok(f.value),
-            Some(f) => Err(Error::invalid(
-                "fixed",
-                format!(
-                    "plane {} fixes `{}`, not `{}` (use --fixed {}=VALUE)",
-                    self.plane.name(),
-                    fixed.key(),
-                    f.parameter.key(),
-                    fixed.key()
-                ),
-            )
-            .into()),
+    /// The settings of the study.
+    pub fn settings(&self) -> PhaseSettings {
+        PhaseSettings {
+            plane: self.plane,
+            fixed: self.fixed,
+            grid: self.grid,
+            nx: self.nx,
+            ny: self.ny,
+            phi_range: self.phi_range,
+            d_range: self.d_range,
+            alpha_range: self.alpha_range,
+            rows: self.rows.clone(),
+            others: self.others.clone(),
+            surface: self.surface,
+            box_side: self.box_side,
+            radius: self.radius,
+            tolerance: self.tolerance,
+            quadrature: self.quadrature.into(),
+            colour_scale: self.colour_scale.into(),
+            model: self.model.switches(),
+            out: self.out.clone(),
+            plot: self.plot.clone(),
         }
     }
-
-    fn range(&self, p: Parameter) -> (f64, f64) {
-        match p {
-            Parameter::Phi => self.phi_range.unwrap_or(DEFAULT_PHI_RANGE),
-            Parameter::D => self.d_range.unwrap_or(DEFAULT_D_RANGE),
-            Parameter::Alpha => self.alpha_range.unwrap_or(DEFAULT_ALPHA_RANGE),
-        }
-    }
-
-    fn grid_size(&self) -> anyhow::Result<GridSize> {
-        let g = self.grid.unwrap_or(DEFAULT_GRID);
-        let size = GridSize {
-            nx: self.nx.unwrap_or(g.nx),
-            ny: self.ny.unwrap_or(g.ny),
-        };
-        for (name, n) in [("nx", size.nx), ("ny", size.ny)] {
-            if !(2..=2000).contains(&n) {
-                return Err(Error::out_of_range(name, n as f64, "2..=2000").into());
-            }
-        }
-        Ok(size)
-    }
-
-    /// The pair model of these arguments.
-    pub fn pair_model(&self) -> ReferencePairModel {
-        let mut model = ReferencePairModel::reference(self.model.options());
-        model.box_side = self.box_side;
-        model.radius = self.radius;
-        model.settings = match self.quadrature {
-            Quadrature::Standard => TableSettings::default(),
-            Quadrature::Sweep => sweep_settings(),
-        };
-        model
-    }
 }
 
-fn progress_bar(total: u64, message: &str) -> indicatif::ProgressBar {
-    if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(total);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{msg} [{bar:40}] {pos}/{len} nodes ({elapsed}, eta {eta})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        bar.set_message(message.to_string());
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
-fn check_range(p: Parameter, range: (f64, f64), box_side: f64, radius: f64) -> anyhow::Result<()> {
-    let ok = match p {
-        Parameter::Phi => range.0 > 0.0 && range.1 < 0.9069,
-        Parameter::Alpha => range.0 > 0.0 && range.1 <= 1.0,
-        Parameter::D => range.0 >= 2.0 * radius + 2.0 && range.1 <= box_side - 2.0 * radius - 2.0,
-    };
-    if ok {
-        Ok(())
-    } else {
-        let allowed = match p {
-            Parameter::Phi => "(0, 0.9069)".to_string(),
-            Parameter::Alpha => "(0, 1]".to_string(),
-            Parameter::D => format!(
-                "[2R + 2, L - 2R - 2] = [{}, {}]",
-                2.0 * radius + 2.0,
-                box_side - 2.0 * radius - 2.0
-            ),
-        };
-        Err(Error::out_of_range(
-            match p {
-                Parameter::Phi => "--phi-range",
-                Parameter::D => "--d-range",
-                Parameter::Alpha => "--alpha-range",
-            },
-            if range.0 <= 0.0 { range.0 } else { range.1 },
-            allowed,
-        )
-        .into())
-    }
-}
-
-/// Symmetric-log scale of the figure: F_s (T_0/r).
-pub const SYMLOG_SCALE: f64 = 1e-3;
-
-/// The numeric flags that no later check names: finite values, a tolerance in (0, 1].
-fn check_flags(args: &Args) -> crate::Result<()> {
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0 && args.tolerance <= 1.0) {
-        return Err(Error::out_of_range(
-            "--tolerance",
-            args.tolerance,
-            "0 < tolerance <= 1",
-        ));
-    }
-    for (flag, values) in [("--rows", &args.rows), ("--others", &args.others)] {
-        if let Some(v) = values.iter().flatten().find(|v| !v.is_finite()) {
-            return Err(Error::out_of_range(flag, *v, "finite values"));
-        }
-    }
-    Ok(())
-}
-
-/// Compute the slice (and the other interfaces and the surface), write the CSVs and the figure if asked.
-///
-/// # Errors
-/// Invalid arguments, a failed computation, an unwritable file.
-pub fn execute(args: &Args) -> anyhow::Result<PhaseOutput> {
-    let plane = args.plane;
-    check_flags(args)?;
-    let (px, py, pf) = plane.parameters();
-    let fixed = args.fixed_value()?;
-    let size = args.grid_size()?;
-    let (rx, ry) = (args.range(px), args.range(py));
-    check_range(px, rx, args.box_side, args.radius)?;
-    check_range(py, ry, args.box_side, args.radius)?;
-    // A row outside the slice would be left out of the grid and reported as having no interface.
-    if let Some(&v) = args
-        .rows
-        .iter()
-        .flatten()
-        .find(|&&v| !(v >= ry.0 && v <= ry.1))
-    {
-        return Err(Error::out_of_range(
-            "--rows",
-            v,
-            format!(
-                "values of {} within the slice's range [{}, {}]",
-                py.key(),
-                ry.0,
-                ry.1
-            ),
-        )
-        .into());
-    }
-    let rows = args.rows.clone().unwrap_or_else(|| default_rows(plane));
-    let xs = grid_with_rows(rx, size.nx, &[]);
-    let ys = grid_with_rows(ry, size.ny, &rows);
-    let model = args.pair_model();
-    let bar = progress_bar((xs.len() * ys.len()) as u64, "phase slice");
-    let slice = phase_slice(
-        &model,
-        plane,
-        fixed,
-        xs.clone(),
-        ys.clone(),
-        args.tolerance,
-        &|n| bar.inc(n),
-    )?;
-    bar.finish_and_clear();
-    let others = args.others.clone().unwrap_or_else(|| default_others(plane));
-    let mut other_interfaces = Vec::new();
-    let mut other_forces = Vec::new();
-    for &value in &others {
-        let other = phase_slice(
-            &model,
-            plane,
-            value,
-            xs.clone(),
-            ys.clone(),
-            args.tolerance,
-            &|_| {},
-        )
-        .map_err(|e| Error::invalid("--others", format!("value {value}: {e}")))?;
-        other_interfaces.push((value, other.interface));
-        other_forces.push(other.forces);
-    }
-    let surface = if args.surface {
-        let phis = grid_with_rows(args.range(Parameter::Phi), size.nx, &[]);
-        let ds = grid_with_rows(args.range(Parameter::D), 16, &[]);
-        interface_surface(&model, &DEFAULT_SURFACE_ALPHAS, &phis, &ds, args.tolerance)?
-    } else {
-        Vec::new()
-    };
-    let mut files = Vec::new();
-    let header = header_lines(args, fixed, pf);
-    if let Some(prefix) = &args.out {
-        let grid_path = with_suffix(prefix, "-grid.csv");
-        let mut rows_out = Vec::with_capacity(xs.len() * ys.len());
-        for (iy, y) in slice.ys.iter().enumerate() {
-            for (ix, x) in slice.xs.iter().enumerate() {
-                rows_out.push(vec![*x, *y, slice.forces[iy][ix]]);
-            }
-        }
-        write_table(
-            Some(&grid_path),
-            &header,
-            &[px.key(), py.key(), "f"],
-            &rows_out,
-        )?;
-        files.push(grid_path);
-        let interface_path = with_suffix(prefix, "-interface.csv");
-        let mut rows_out = Vec::new();
-        for p in slice
-            .interface
-            .iter()
-            .chain(other_interfaces.iter().flat_map(|(_, v)| v.iter()))
-        {
-            let (phi, d, alpha) = plane.compose(p.x, p.y, p.fixed);
-            rows_out.push(vec![phi, d, alpha, p.branch as f64]);
-        }
-        let mut interface_header = header.clone();
-        interface_header.push(format!(
-            "interface F_AB = 0 located by Brent's method along {} in each grid row (tolerance {}); rows for {} = {} \
-             and the other values {:?} stacked",
-            px.key(),
-            args.tolerance,
-            pf.key(),
-            fixed,
-            others
-        ));
-        write_table(
-            Some(&interface_path),
-            &interface_header,
-            &["phi", "d", "alpha", "branch"],
-            &rows_out,
-        )?;
-        files.push(interface_path);
-        if args.surface {
-            let surface_path = with_suffix(prefix, "-surface.csv");
-            let mut rows_out = Vec::new();
-            for (_, points) in &surface {
-                for p in points {
-                    let (phi, d, alpha) = Plane::PhiD.compose(p.x, p.y, p.fixed);
-                    rows_out.push(vec![phi, d, alpha, p.branch as f64]);
-                }
-            }
-            let mut surface_header = header.clone();
-            surface_header.push(format!(
-                "interface surface: phi_c(d) rows of the phi-d plane for alpha in {DEFAULT_SURFACE_ALPHAS:?}"
-            ));
-            write_table(
-                Some(&surface_path),
-                &surface_header,
-                &["phi", "d", "alpha", "branch"],
-                &rows_out,
-            )?;
-            files.push(surface_path);
-        }
-    }
-    for path in &args.plot {
-        draw(path, args, &slice, &other_interfaces, &other_forces)?;
-        files.push(path.clone());
-    }
-    Ok(PhaseOutput {
-        slice,
-        other_interfaces,
-        other_forces,
-        files,
-        surface,
-    })
-}
-
-/// `PREFIX` + `suffix` as a path.
-pub fn with_suffix(prefix: &Path, suffix: &str) -> PathBuf {
-    let mut s = prefix.as_os_str().to_os_string();
-    s.push(suffix);
-    PathBuf::from(s)
-}
-
-fn header_lines(args: &Args, fixed: f64, pf: Parameter) -> Vec<String> {
-    let model = args.pair_model();
-    vec![
-        format!(
-            "phase slice: plane {}, fixed {} = {}; F_AB in T_0/r (F_AB > 0 repulsion, < 0 attraction)",
-            args.plane.name(),
-            pf.key(),
-            fixed
-        ),
-        format!(
-            "geometry: reference pair, box side L = {} r, intruder radius R = {} r, d = centre distance D_AB (r)",
-            args.box_side, args.radius
-        ),
-        format!("model: {}", model.options.describe()),
-        format!("quadrature: {:?} {:?}", args.quadrature, model.settings),
-    ]
-}
-
-fn fixed_text(p: Parameter, value: f64) -> String {
-    match p {
-        Parameter::Phi => format!("phi = {value}"),
-        Parameter::D => format!("D_AB = {value} r"),
-        Parameter::Alpha => format!("alpha = {value}"),
-    }
-}
-
-/// The zero contour of a force grid (marching squares) as NaN-separated segments, for drawing an interface that
-/// runs in any direction (the row-wise roots of the interface points miss a piece that runs along the rows).
-/// Values within the rounding floor (F_AB = 0 by symmetry at D_AB = L/2) are left out.
-fn contour_overlay(xs: &[f64], ys: &[f64], forces: &[Vec<f64>]) -> Vec<(f64, f64)> {
-    let floor = crate::theory::maps::phase::rounding_floor(forces);
-    let values: Vec<Vec<Option<f64>>> = forces
-        .iter()
-        .map(|row| {
-            row.iter()
-                .map(|&f| (f.is_finite() && f.abs() > floor).then_some(f))
-                .collect()
-        })
-        .collect();
-    crate::math::contour::zero_contour(xs, ys, &values)
-        .into_iter()
-        .flat_map(|[a, b]| [a, b, (f64::NAN, f64::NAN)])
-        .collect()
-}
-
-/// The interfaces drawn on the map of `output`: the slice's (solid, black) and those at the other values of the
-/// fixed parameter (dashed), each as the zero contour of its grid.
-pub fn overlays(plane: Plane, output: &PhaseOutput) -> Vec<Overlay> {
-    overlays_of(
-        plane,
-        &output.slice,
-        &output.other_interfaces,
-        &output.other_forces,
-    )
-}
-
-fn overlays_of(
-    plane: Plane,
-    slice: &PhaseSlice,
-    others: &[(f64, Vec<InterfacePoint>)],
-    other_forces: &[Vec<Vec<f64>>],
-) -> Vec<Overlay> {
-    let (_, _, pf) = plane.parameters();
-    let mut overlays = vec![Overlay {
-        points: contour_overlay(&slice.xs, &slice.ys, &slice.forces),
-        label: format!("F_AB = 0, {}", fixed_text(pf, slice.fixed)),
-        dashed: false,
-        colour: plotters::style::BLACK,
-    }];
-    for (i, ((value, _), forces)) in others.iter().zip(other_forces).enumerate() {
-        overlays.push(Overlay {
-            points: contour_overlay(&slice.xs, &slice.ys, forces),
-            label: format!("F_AB = 0, {}", fixed_text(pf, *value)),
-            dashed: true,
-            colour: series(i + 1),
-        });
-    }
-    overlays
-}
-
-fn draw(
-    path: &Path,
-    args: &Args,
-    slice: &PhaseSlice,
-    others: &[(f64, Vec<InterfacePoint>)],
-    other_forces: &[Vec<Vec<f64>>],
-) -> anyhow::Result<()> {
-    let (px, py, pf) = args.plane.parameters();
-    let overlays = overlays_of(args.plane, slice, others, other_forces);
-    let (values, limit, scale_text, bar_label) = match args.colour_scale {
-        ColourScale::Percentile => {
-            // In 0.01 T_0/r, the force unit of the line figures.
-            let values: Vec<Vec<f64>> = slice
-                .forces
-                .iter()
-                .map(|row| row.iter().map(|f| 100.0 * f).collect())
-                .collect();
-            let limit = symmetric_limit(&values, 0.98);
-            (
-                values,
-                limit,
-                "linear".to_string(),
-                format!("F_AB / (0.01 T_0/r); linear, clipped at the 98th percentile {limit:.2}"),
-            )
-        }
-        ColourScale::Symlog => {
-            let values: Vec<Vec<f64>> = slice
-                .forces
-                .iter()
-                .map(|row| {
-                    row.iter()
-                        .map(|&f| f.signum() * (1.0 + f.abs() / SYMLOG_SCALE).log10())
-                        .collect()
-                })
-                .collect();
-            let limit = symmetric_limit(&values, 1.0);
-            (
-                values,
-                limit,
-                "symmetric log".to_string(),
-                format!("sign(F_AB) log10(1 + |F_AB|/F_s), F_s = {SYMLOG_SCALE:.0e} T_0/r"),
-            )
-        }
-    };
-    let figure = HeatmapFigure {
-        title: format!(
-            "F_AB at {}, L = {} r, R = {} r ({scale_text}; blue > 0 repulsion)",
-            fixed_text(pf, slice.fixed),
-            args.box_side,
-            args.radius
-        ),
-        x_label: px.label().to_string(),
-        y_label: py.label().to_string(),
-        colourbar_label: bar_label,
-        xs: &slice.xs,
-        ys: &slice.ys,
-        values: &values,
-        overlays,
-        limit: Some(limit),
-    };
-    draw_heatmap(path, &figure)?;
-    Ok(())
-}
-
-/// Run `grancasimir phase`: execute, then print a summary (the interface at the grid rows given by `--rows`).
+/// Run `grancasimir phase`: compute and write, then print a summary (the interface at the grid rows given by
+/// `--rows`).
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let output = execute(&args)?;
-    let (px, py, pf) = args.plane.parameters();
+    let settings = args.settings();
+    let output = study::execute_with(&settings, &TerminalProgress::new())?;
+    let (px, py, pf) = settings.plane.parameters();
     let slice = &output.slice;
+    let (x0, x1) = (slice.xs[0], slice.xs[slice.xs.len() - 1]);
     println!(
-        "phase slice {}: {} x {} nodes, {} in [{}, {}], {} in [{}, {}], {} = {}",
-        args.plane.name(),
+        "phase slice {}: {} x {} nodes, {} in [{x0}, {x1}], {} in [{}, {}], {} = {}",
+        settings.plane.name(),
         slice.xs.len(),
         slice.ys.len(),
         px.key(),
-        slice.xs[0],
-        slice.xs[slice.xs.len() - 1],
         py.key(),
         slice.ys[0],
         slice.ys[slice.ys.len() - 1],
@@ -759,54 +163,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     );
     println!(
         "model: {}; F_AB in T_0/r, > 0 repulsion",
-        args.model.options().describe()
+        settings.model.options().describe()
     );
     let attractive = slice.forces.iter().flatten().filter(|f| **f < 0.0).count();
     println!(
         "attractive nodes: {attractive} of {}",
         slice.xs.len() * slice.ys.len()
     );
-    let rows = args
-        .rows
-        .clone()
-        .unwrap_or_else(|| default_rows(args.plane));
-    let print_rows = |label: &str, value: f64, points: &[InterfacePoint]| {
-        println!("interface F_AB = 0 ({label} = {value}):");
-        if rows.is_empty() {
-            // No listed rows: a sample of up to eight interface points.
-            let step = points.len().div_ceil(8).max(1);
-            for p in points.iter().step_by(step) {
-                println!("  {} = {:.4}: {}_c = {:.4}", py.key(), p.y, px.key(), p.x);
-            }
-            if points.is_empty() {
-                println!("  none in the slice");
-            }
-        }
-        for &r in &rows {
-            let roots: Vec<String> = points
-                .iter()
-                .filter(|p| (p.y - r).abs() <= 1e-9 * r.abs().max(1.0))
-                .map(|p| format!("{:.4}", p.x))
-                .collect();
-            println!(
-                "  {} = {r}: {}_c = {}",
-                py.key(),
-                px.key(),
-                if roots.is_empty() {
-                    format!(
-                        "none in [{}, {}]",
-                        slice.xs[0],
-                        slice.xs[slice.xs.len() - 1]
-                    )
-                } else {
-                    roots.join(", ")
-                }
-            );
-        }
-    };
-    print_rows(pf.key(), slice.fixed, &slice.interface);
+    print_interface(&settings, &output, slice.fixed, &slice.interface);
     for (value, points) in &output.other_interfaces {
-        print_rows(pf.key(), *value, points);
+        print_interface(&settings, &output, *value, points);
     }
     if !output.surface.is_empty() {
         println!("interface surface: {} alpha values", output.surface.len());
@@ -815,4 +181,40 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("wrote {}", f.display());
     }
     Ok(())
+}
+
+/// Print the interface at fixed value `value`: its roots in each listed row, or a sample when no rows are listed.
+fn print_interface(
+    settings: &PhaseSettings,
+    output: &PhaseOutput,
+    value: f64,
+    points: &[InterfacePoint],
+) {
+    let (px, py, pf) = settings.plane.parameters();
+    let xs = &output.slice.xs;
+    let rows = settings.listed_rows();
+    println!("interface F_AB = 0 ({} = {value}):", pf.key());
+    if rows.is_empty() {
+        // No listed rows: a sample of up to eight interface points.
+        let step = points.len().div_ceil(8).max(1);
+        for p in points.iter().step_by(step) {
+            println!("  {} = {:.4}: {}_c = {:.4}", py.key(), p.y, px.key(), p.x);
+        }
+        if points.is_empty() {
+            println!("  none in the slice");
+        }
+    }
+    for &r in &rows {
+        let roots: Vec<String> = points
+            .iter()
+            .filter(|p| (p.y - r).abs() <= 1e-9 * r.abs().max(1.0))
+            .map(|p| format!("{:.4}", p.x))
+            .collect();
+        let text = if roots.is_empty() {
+            format!("none in [{}, {}]", xs[0], xs[xs.len() - 1])
+        } else {
+            roots.join(", ")
+        };
+        println!("  {} = {r}: {}_c = {text}", py.key(), px.key());
+    }
 }

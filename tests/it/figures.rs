@@ -2,8 +2,8 @@
 //! stroke it is drawn with, and every MD point carries an error bar. Runs `reproduce --quick` through the library
 //! in the repository root, so the recorded MD of `data/validation/` is on the figures.
 
-use grancasimir::cli::reproduce::{execute, Args, FigureFormat};
 use grancasimir::plot::lines::Stroke;
+use grancasimir::study::reproduce::{execute, FigureFormat, ReproduceSettings as Args};
 
 #[test]
 fn legends_list_what_is_drawn_and_md_points_carry_error_bars() {
@@ -88,8 +88,8 @@ fn legends_list_what_is_drawn_and_md_points_carry_error_bars() {
 
 #[test]
 fn map_legends_list_the_interfaces_drawn_solid_or_dashed() {
-    use grancasimir::cli::phase::{execute, overlays, Args, GridSize};
     use grancasimir::plot::heatmap::legend_entries;
+    use grancasimir::study::phase::{execute, overlays, GridSize, PhaseSettings as Args};
     // The phi-d slice at alpha = 0.8 with alpha = 0.7 and 0.9 dashed (Fig. 4b), on a small grid.
     let args = Args {
         grid: Some(GridSize { nx: 16, ny: 12 }),

@@ -2,8 +2,10 @@
 //! field on a test intruder around the default square (docs/theory.md 6.5, 8: SSW12 Fig. 5 / Table 1).
 
 use crate::common::run_cli;
-use grancasimir::cli::{field, phase};
 use grancasimir::math::fixed_points::EquilibriumKind;
+use grancasimir::study::model::ModelSwitches;
+use grancasimir::study::parse::GridSize;
+use grancasimir::study::{field, phase};
 use grancasimir::theory::maps::phase::Plane;
 use grancasimir::theory::GeometryRule;
 use std::path::PathBuf;
@@ -14,24 +16,24 @@ const PHI_C_TOLERANCE: f64 = 0.005;
 const ROOT_TOLERANCE: f64 = 1e-6;
 
 /// The phase slices of docs/theory.md 7.5 were computed with SSW12's axis construction.
-fn axis() -> phase::PhaseModelFlags {
-    phase::PhaseModelFlags {
+fn axis() -> ModelSwitches {
+    ModelSwitches {
         geometry: Some(GeometryRule::Axis),
         ..Default::default()
     }
 }
 
-fn small_phase(grid: (usize, usize)) -> phase::Args {
-    phase::Args {
+fn small_phase(grid: (usize, usize)) -> phase::PhaseSettings {
+    phase::PhaseSettings {
         model: axis(),
         plane: Plane::PhiAlpha,
-        grid: Some(phase::GridSize {
+        grid: Some(GridSize {
             nx: grid.0,
             ny: grid.1,
         }),
         others: Some(Vec::new()),
         tolerance: ROOT_TOLERANCE,
-        ..phase::Args::default()
+        ..phase::PhaseSettings::default()
     }
 }
 
@@ -67,13 +69,13 @@ fn phase_phi_alpha_interface_matches_theory_7_5_at_the_default_rows() {
 
 #[test]
 fn phase_phi_d_interface_matches_theory_7_5_versus_distance() {
-    let args = phase::Args {
+    let args = phase::PhaseSettings {
         model: axis(),
         plane: Plane::PhiD,
-        grid: Some(phase::GridSize { nx: 12, ny: 4 }),
+        grid: Some(GridSize { nx: 12, ny: 4 }),
         others: Some(Vec::new()),
         tolerance: ROOT_TOLERANCE,
-        ..phase::Args::default()
+        ..phase::PhaseSettings::default()
     };
     let out = phase::execute(&args).unwrap();
     for (d, expected) in [(30.0, 0.551), (40.0, 0.616), (50.0, 0.631), (70.0, 0.634)] {
@@ -91,7 +93,7 @@ fn phase_phi_d_interface_matches_theory_7_5_versus_distance() {
 fn sweep_quadrature_agrees_with_the_standard_tables() {
     // The documented accuracy of `--quadrature sweep` (phase::sweep_settings).
     let coarse = phase::execute(&small_phase((10, 4))).unwrap();
-    let fine = phase::execute(&phase::Args {
+    let fine = phase::execute(&phase::PhaseSettings {
         quadrature: phase::Quadrature::Standard,
         ..small_phase((10, 4))
     })
@@ -178,11 +180,11 @@ struct FieldSummary {
 }
 
 fn square_field(phi: f64) -> FieldSummary {
-    let mut args = field::Args {
+    let mut args = field::FieldSettings {
         config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/configs/square.toml"),
-        ..field::Args::default()
+        ..field::FieldSettings::default()
     };
-    args.flags.phi = Some(phi);
+    args.model.phi = Some(phi);
     let out = field::execute(&args).unwrap();
     let map = &out.map;
     let centres = [[70.0, 70.0], [130.0, 70.0], [130.0, 130.0], [70.0, 130.0]];

@@ -351,7 +351,7 @@ fn huge_and_empty_sizes_are_errors_naming_the_flag() {
 fn the_default_outputs_are_not_the_committed_records() {
     let o = run_cli(&["validate", "--help"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("target/grancasimir/validate"));
-    let layout = grancasimir::cli::reproduce::Layout::new(None);
+    let layout = grancasimir::study::reproduce::Layout::new(None);
     assert!(layout.data.starts_with("target"), "{:?}", layout.data);
     assert!(layout.figures.starts_with("target"), "{:?}", layout.figures);
 }

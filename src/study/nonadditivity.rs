@@ -1,0 +1,194 @@
+//! Nonadditivity: the force on a target intruder against the vector sum of its pair forces, each pair computed
+//! alone in the same box (SSW12 Fig. 3; docs/theory.md section 6.5), optionally swept over the x position of
+//! another intruder.
+
+use crate::geometry::chords::Axis;
+use crate::study::model::{intruder_index, write_csv, ModelOverrides, Resolved};
+use crate::theory::casimir::{nonadditivity, sweep_position, Nonadditivity};
+use std::path::{Path, PathBuf};
+
+/// A sweep of the x position of one intruder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// Name of the intruder moved.
+    pub intruder: String,
+    /// First x (length, r).
+    pub from: f64,
+    /// Last x (length, r).
+    pub to: f64,
+    /// Number of positions (at least 2).
+    pub points: usize,
+}
+
+/// Settings of the nonadditivity study.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NonadditivitySettings {
+    /// Configuration file (TOML).
+    pub config: PathBuf,
+    /// Name of the target intruder whose force is analysed.
+    pub target: String,
+    /// The sweep, if any (else one comparison).
+    pub sweep: Option<Sweep>,
+    /// State-point overrides and model switches.
+    pub model: ModelOverrides,
+    /// The CSV file, if any.
+    pub out: Option<PathBuf>,
+}
+
+/// The resolved configuration, the target and the header lines of the CSV.
+#[derive(Debug)]
+pub struct Prepared {
+    /// State point, model, geometry and pressure table.
+    pub resolved: Resolved,
+    /// Index of the target intruder.
+    pub target: usize,
+    /// `#` header lines of the CSV (without the result line).
+    pub header: Vec<String>,
+}
+
+/// One position of a sweep: the force on the target in the full configuration and the sum of its pair forces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepRow {
+    /// x of the moved intruder (r).
+    pub x: f64,
+    /// Force on the target (T_0/r).
+    pub full: [f64; 2],
+    /// Sum of the pair forces on the target (T_0/r).
+    pub pair_sum: [f64; 2],
+    /// e = |sum of pairs - full| / |first pair|.
+    pub deviation: f64,
+}
+
+/// What the nonadditivity study computed.
+#[derive(Debug, Clone)]
+pub enum NonadditivityResult {
+    /// One comparison.
+    Comparison(Nonadditivity),
+    /// A sweep: the CSV column of the position (`x_<name>`) and one row per position.
+    Sweep {
+        /// The position column, `x_<name>`.
+        column: String,
+        /// The rows.
+        rows: Vec<SweepRow>,
+    },
+}
+
+/// Resolve the configuration and the target.
+///
+/// # Errors
+/// A bad configuration file, state point, or an unknown target.
+pub fn prepare(settings: &NonadditivitySettings) -> anyhow::Result<Prepared> {
+    let resolved = settings.model.resolve(&settings.config)?;
+    let target = intruder_index(&resolved.configuration, "--target", &settings.target)?;
+    let mut header = resolved.header_lines(&settings.config);
+    header.push(format!(
+        "target: {}; e = |sum of pair forces - full force| / |first pair force|, pairs computed alone in the same box",
+        settings.target
+    ));
+    Ok(Prepared {
+        resolved,
+        target,
+        header,
+    })
+}
+
+/// Compute the comparison or the sweep.
+///
+/// # Errors
+/// An unknown intruder to sweep, fewer than 2 points, a failed force computation.
+pub fn compute(
+    settings: &NonadditivitySettings,
+    prepared: &Prepared,
+) -> anyhow::Result<NonadditivityResult> {
+    let resolved = &prepared.resolved;
+    let configuration = &resolved.configuration;
+    let Some(sweep) = &settings.sweep else {
+        let report = nonadditivity(&resolved.table, configuration, prepared.target)?;
+        return Ok(NonadditivityResult::Comparison(report));
+    };
+    let moved = intruder_index(configuration, "--sweep-x", &sweep.intruder)?;
+    let (from, to) = (sweep.from, sweep.to);
+    if sweep.points < 2 {
+        anyhow::bail!(
+            "--points {} is out of range: expected at least 2",
+            sweep.points
+        );
+    }
+    let positions: Vec<f64> = (0..sweep.points)
+        .map(|i| from + (to - from) * i as f64 / (sweep.points - 1) as f64)
+        .collect();
+    let reports = sweep_position(
+        &resolved.table,
+        configuration,
+        prepared.target,
+        moved,
+        Axis::X,
+        &positions,
+        resolved.point.disk_radius(),
+    )?;
+    let rows = reports
+        .iter()
+        .map(|(x, r)| SweepRow {
+            x: *x,
+            full: r.full,
+            pair_sum: r.pair_sum,
+            deviation: r.deviation,
+        })
+        .collect();
+    Ok(NonadditivityResult::Sweep {
+        column: format!("x_{}", sweep.intruder),
+        rows,
+    })
+}
+
+fn term_row(term: &str, f: [f64; 2]) -> Vec<String> {
+    vec![
+        term.to_string(),
+        f[0].to_string(),
+        f[1].to_string(),
+        f[0].hypot(f[1]).to_string(),
+    ]
+}
+
+/// Write `result` as CSV to `out`: the terms of the comparison, or one row per sweep position.
+///
+/// # Errors
+/// The file cannot be written.
+pub fn write(out: &Path, prepared: &Prepared, result: &NonadditivityResult) -> crate::Result<()> {
+    let mut header = prepared.header.clone();
+    match result {
+        NonadditivityResult::Comparison(report) => {
+            let mut rows = vec![term_row("full", report.full)];
+            for pair in &report.pairs {
+                rows.push(term_row(&format!("pair-{}", pair.partner), pair.force));
+            }
+            rows.push(term_row("pair-sum", report.pair_sum));
+            header.push(format!("nonadditivity e = {}", report.deviation));
+            write_csv(out, &header, &["term", "f_x", "f_y", "f_abs"], &rows)
+        }
+        NonadditivityResult::Sweep { column, rows } => {
+            let cells: Vec<Vec<String>> = rows
+                .iter()
+                .map(|r| {
+                    [
+                        r.x,
+                        r.full[0],
+                        r.full[1],
+                        r.pair_sum[0],
+                        r.pair_sum[1],
+                        r.deviation,
+                    ]
+                    .iter()
+                    .map(|v| v.to_string())
+                    .collect()
+                })
+                .collect();
+            write_csv(
+                out,
+                &header,
+                &[column, "full_x", "full_y", "pair_sum_x", "pair_sum_y", "e"],
+                &cells,
+            )
+        }
+    }
+}

@@ -1,0 +1,376 @@
+//! Structure factors and the pressure integrand of the driven fluid (docs/theory.md sections 4-5) on a list or
+//! log grid of wavenumbers, for one or several packing fractions: one CSV table each (a file, or standard
+//! output) and an optional figure with one panel per packing fraction.
+
+use crate::error::Error;
+use crate::io::config::ConfigFile;
+use crate::io::csv_out::write_table;
+use crate::math::grid::log_grid;
+use crate::plot::lines::{render, split_by_sign, LegendPosition, Panel, Scale, Series};
+use crate::study::state::FluidSettings;
+use crate::theory::{DrivenFluid, ModelOptions};
+use std::path::{Path, PathBuf};
+
+/// Default log grid when no wavenumbers are given: 1e-3 .. 10 (1/r), 200 points.
+pub const DEFAULT_K_MIN: f64 = 1e-3;
+/// See [`DEFAULT_K_MIN`].
+pub const DEFAULT_K_MAX: f64 = 10.0;
+/// See [`DEFAULT_K_MIN`].
+pub const DEFAULT_POINTS: usize = 200;
+/// Most points of the log grid of wavenumbers.
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// The CSV columns (raw reduced units; `s_nn` is not divided by n), the fields of [`StructureRow`] in order.
+pub const COLUMNS: [&str; 8] = ["k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex"];
+
+/// Settings of the structure study.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StructureSettings {
+    /// Packing fractions: one table (and one figure panel) each; none: the file's.
+    pub phi: Vec<f64>,
+    /// Wavenumbers k (1/r); overrides the log grid.
+    pub k: Vec<f64>,
+    /// Smallest k of the log grid (1/r) [default 1e-3].
+    pub k_min: Option<f64>,
+    /// Largest k of the log grid (1/r) [default 10].
+    pub k_max: Option<f64>,
+    /// Number of log-grid points [default 200].
+    pub points: Option<usize>,
+    /// The CSV file (with several phi: `<stem>_phi<value>.<ext>` each); none: standard output.
+    pub out: Option<PathBuf>,
+    /// Figure file of the normalised curves (.png, .svg or .pdf; one panel per phi).
+    pub plot: Option<PathBuf>,
+    /// State-point and model settings.
+    pub fluid: FluidSettings,
+}
+
+/// One row of a structure table (raw reduced units, see [`COLUMNS`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StructureRow {
+    /// Wavenumber (1/r).
+    pub k: f64,
+    /// Density structure factor (1/r^2, not divided by n).
+    pub s_nn: f64,
+    /// Density-temperature structure factor (T).
+    pub s_nt: f64,
+    /// Temperature structure factor (T^2 r^2).
+    pub s_tt: f64,
+    /// Longitudinal velocity structure factor (T).
+    pub s_par: f64,
+    /// Transverse velocity structure factor (T).
+    pub s_perp: f64,
+    /// Pressure integrand g = f' s_nt + (1/2) T f'' s_nn (T).
+    pub g: f64,
+    /// Excess integrand g - g_eq (T).
+    pub g_ex: f64,
+}
+
+impl StructureRow {
+    /// The row of `fluid` at wavenumber `k`.
+    pub fn of(fluid: &DrivenFluid, k: f64) -> Self {
+        let s = fluid.structure_factors(k);
+        let g = fluid.integrand(k);
+        StructureRow {
+            k,
+            s_nn: s.s_nn,
+            s_nt: s.s_nt,
+            s_tt: s.s_tt,
+            s_par: s.s_par,
+            s_perp: s.s_perp,
+            g,
+            g_ex: g - fluid.equilibrium_plateau(),
+        }
+    }
+
+    /// The values in the order of [`COLUMNS`].
+    pub fn values(&self) -> [f64; 8] {
+        [
+            self.k,
+            self.s_nn,
+            self.s_nt,
+            self.s_tt,
+            self.s_par,
+            self.s_perp,
+            self.g,
+            self.g_ex,
+        ]
+    }
+}
+
+/// The table of one state point.
+#[derive(Debug)]
+pub struct StructureTable {
+    /// The fluid.
+    pub fluid: DrivenFluid,
+    /// One row per wavenumber.
+    pub rows: Vec<StructureRow>,
+}
+
+impl StructureTable {
+    /// The warnings of the state point.
+    pub fn warnings(&self) -> Vec<String> {
+        self.fluid.state_point().warnings()
+    }
+}
+
+/// What the structure study computed.
+#[derive(Debug)]
+pub struct StructureOutput {
+    /// The model options.
+    pub options: ModelOptions,
+    /// The wavenumbers (1/r).
+    pub wavenumbers: Vec<f64>,
+    /// One table per packing fraction, in the order given.
+    pub tables: Vec<StructureTable>,
+}
+
+/// The wavenumbers: the `k` list, else a grid from the settings, else the file's `k` list, else the file's grid,
+/// else the default grid. Every k must be positive and finite.
+///
+/// # Errors
+/// Too many grid points, a bad grid, a k out of range (naming the flag or the file's key).
+pub fn wavenumbers(settings: &StructureSettings, config: &ConfigFile) -> crate::Result<Vec<f64>> {
+    let flag_grid =
+        settings.k_min.is_some() || settings.k_max.is_some() || settings.points.is_some();
+    // Where the values come from, so that an error names the flag or the file's key.
+    let (ks, name, from_file) = if !settings.k.is_empty() {
+        (settings.k.clone(), "--k", false)
+    } else if !flag_grid && config.k.is_some() {
+        (config.k.clone().unwrap_or_default(), "k", true)
+    } else {
+        let points = settings.points.or(config.points).unwrap_or(DEFAULT_POINTS);
+        if points > MAX_POINTS {
+            let name = if settings.points.is_some() {
+                "--points"
+            } else {
+                "points"
+            };
+            return Err(Error::out_of_range(
+                name,
+                points as f64,
+                format!("points <= {MAX_POINTS}"),
+            ));
+        }
+        let grid = log_grid(
+            settings.k_min.or(config.k_min).unwrap_or(DEFAULT_K_MIN),
+            settings.k_max.or(config.k_max).unwrap_or(DEFAULT_K_MAX),
+            points,
+        )?;
+        // A grid point out of range comes from its ends: name them, as flags or as the file's keys.
+        if settings.k_min.is_some() || settings.k_max.is_some() {
+            (grid, "--k-min / --k-max", false)
+        } else if config.k_min.is_some() || config.k_max.is_some() {
+            (grid, "k_min / k_max", true)
+        } else {
+            (grid, "k", false)
+        }
+    };
+    let in_file = |e: Error| match (&config.source, from_file) {
+        (Some(path), true) => crate::io::config::in_file(e, path),
+        _ => e,
+    };
+    check_wavenumbers(&ks, name).map_err(in_file)?;
+    Ok(ks)
+}
+
+/// Check a list of wavenumbers: at least one, each positive, finite and at most 1e6 (1/r); errors name the list
+/// as `name` (`--k`, or the file's key `k`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for an empty list, [`Error::OutOfRange`] naming the first bad `k`.
+pub fn check_wavenumbers(ks: &[f64], name: &str) -> crate::Result<()> {
+    if ks.is_empty() {
+        return Err(Error::invalid(name, "no wavenumbers given"));
+    }
+    for &k in ks {
+        if !(k.is_finite() && k > 0.0 && k <= 1e6) {
+            return Err(Error::out_of_range(name, k, "k > 0 and k <= 1e6 (in 1/r)"));
+        }
+    }
+    Ok(())
+}
+
+/// Compute the tables of every packing fraction (all state points are checked before any table is written).
+///
+/// # Errors
+/// A bad configuration file, wavenumbers or state point.
+pub fn compute(settings: &StructureSettings) -> anyhow::Result<StructureOutput> {
+    let config = settings.fluid.load_config()?;
+    let options = settings.fluid.model_options(&config);
+    let wavenumbers = wavenumbers(settings, &config)?;
+    let phis: Vec<Option<f64>> = if settings.phi.is_empty() {
+        vec![None]
+    } else {
+        settings.phi.iter().map(|&p| Some(p)).collect()
+    };
+    let mut tables = Vec::new();
+    for phi in phis {
+        let point = settings.fluid.state_point(phi, &config)?;
+        let fluid = DrivenFluid::new(&point, &options)?;
+        let rows = wavenumbers
+            .iter()
+            .map(|&k| StructureRow::of(&fluid, k))
+            .collect();
+        tables.push(StructureTable { fluid, rows });
+    }
+    Ok(StructureOutput {
+        options,
+        wavenumbers,
+        tables,
+    })
+}
+
+fn output_path(out: &Path, phi: f64, several: bool) -> PathBuf {
+    if !several {
+        return out.to_path_buf();
+    }
+    let stem = out
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("structure");
+    let name = match out.extension().and_then(|e| e.to_str()) {
+        Some(ext) => format!("{stem}_phi{phi}.{ext}"),
+        None => format!("{stem}_phi{phi}"),
+    };
+    out.with_file_name(name)
+}
+
+/// Up to this many wavenumbers, the header also lists the normalised values (as `#` lines, so the CSV stays
+/// raw), for reading at a glance.
+const NORMALISED_ROWS_MAX: usize = 20;
+
+/// `#` lines with the normalised curves S_nn/n, S_nT/T, S_TT n/T^2, S_par/T, S_perp/T, g/T, g_ex/T of `rows`.
+fn normalised_lines(fluid: &DrivenFluid, rows: &[StructureRow]) -> Vec<String> {
+    let n = fluid.state_point().number_density();
+    let t = fluid.temperature();
+    let mut lines = vec![
+        "normalised: k, s_nn/n, s_nt/T, s_tt n/T^2, s_par/T, s_perp/T, g/T, g_ex/T".to_string(),
+    ];
+    for r in rows {
+        lines.push(format!(
+            "normalised: {}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6e}",
+            r.k,
+            r.s_nn / n,
+            r.s_nt / t,
+            r.s_tt * n / (t * t),
+            r.s_par / t,
+            r.s_perp / t,
+            r.g / t,
+            r.g_ex / t
+        ));
+    }
+    lines
+}
+
+/// The `#` header lines of one table.
+fn header_lines(table: &StructureTable, options: &ModelOptions) -> Vec<String> {
+    let fluid = &table.fluid;
+    let point = fluid.state_point();
+    let t = fluid.table();
+    let mut header = vec![
+        format!(
+            "structure factors of the driven fluid (docs/theory.md sections 4-5): phi = {}, alpha = {}, r = {}, m = {}",
+            point.packing_fraction(),
+            point.restitution(),
+            point.disk_radius(),
+            point.disk_mass()
+        ),
+        format!(
+            "T_0 = {}, xi = {}, n = {}, omega = {}, gamma_0 omega = {}, r* = {}, g_eq = {}, S2 = {}, G2 = {}",
+            t.temperature,
+            t.driving_strength,
+            t.number_density,
+            t.collision_frequency,
+            t.cooling_rate,
+            t.cutoff_length,
+            t.equilibrium_plateau,
+            t.density_amplitude,
+            t.integrand_amplitude
+        ),
+        format!("model: {}", options.describe()),
+        "units: k in 1/r; s_nn in 1/r^2 (raw, not divided by n); s_nt in T; s_tt in T^2 r^2; s_par, s_perp, g, g_ex in T"
+            .to_string(),
+        "g = f' s_nt + (1/2) T f'' s_nn; g_ex = g - g_eq".to_string(),
+    ];
+    header.extend(table.warnings().iter().map(|w| format!("warning: {w}")));
+    if table.rows.len() <= NORMALISED_ROWS_MAX {
+        header.extend(normalised_lines(fluid, &table.rows));
+    }
+    header
+}
+
+/// Write one table of `output`: to its file (`settings.out`, one per packing fraction when there are several),
+/// or to standard output.
+///
+/// # Errors
+/// The file cannot be written.
+pub fn write(
+    settings: &StructureSettings,
+    output: &StructureOutput,
+    table: &StructureTable,
+) -> crate::Result<()> {
+    let header = header_lines(table, &output.options);
+    let rows: Vec<Vec<f64>> = table.rows.iter().map(|r| r.values().to_vec()).collect();
+    let several = output.tables.len() > 1;
+    let phi = table.fluid.state_point().packing_fraction();
+    let out = settings
+        .out
+        .as_deref()
+        .map(|o| output_path(o, phi, several));
+    write_table(out.as_deref(), &header, &COLUMNS, &rows)
+}
+
+/// Draw the figure of `output` to `path`: one panel per state point.
+///
+/// # Errors
+/// The figure cannot be drawn or written.
+pub fn draw(path: &Path, output: &StructureOutput) -> crate::Result<()> {
+    let panels: Vec<Panel> = output
+        .tables
+        .iter()
+        .map(|t| panel(&t.fluid, &output.wavenumbers))
+        .collect();
+    let width = 80 + 720 * panels.len() as u32;
+    render(path, &panels, (width, 620))
+}
+
+/// The figure panel of one state point: the normalised curves on log-log axes. Negative values are drawn as
+/// their magnitude, dashed, and the legend says so.
+pub fn panel(fluid: &DrivenFluid, ks: &[f64]) -> Panel {
+    let point = fluid.state_point();
+    let t = fluid.temperature();
+    let n = fluid.table().number_density;
+    let mut panel = Panel::new(
+        format!(
+            "phi = {}, alpha = {}",
+            point.packing_fraction(),
+            point.restitution()
+        ),
+        "k r",
+        "normalised structure factor",
+    )
+    .with_scales(Scale::Log, Scale::Log)
+    .with_legend(LegendPosition::LowerLeft);
+    let curve =
+        |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> { ks.iter().map(|&k| (k, f(k))).collect() };
+    let sf = |k: f64| fluid.structure_factors(k);
+    let signed: Vec<(&str, Vec<(f64, f64)>)> = vec![
+        ("S_nn/n", curve(&|k| sf(k).s_nn / n)),
+        ("S_nT/T", curve(&|k| sf(k).s_nt / t)),
+        ("S_TT n/T^2", curve(&|k| sf(k).s_tt * n / (t * t))),
+        ("S_par/T", curve(&|k| sf(k).s_par / t)),
+        ("S_perp/T", curve(&|k| sf(k).s_perp / t)),
+        ("g_ex/T", curve(&|k| fluid.excess_integrand(k) / t)),
+    ];
+    for (color, (name, points)) in signed.into_iter().enumerate() {
+        let (positive, negative) = split_by_sign(&points);
+        if !positive.is_empty() {
+            panel = panel.with_series(Series::from_segments(name, positive, color));
+        }
+        if !negative.is_empty() {
+            let label = format!("-{name} (dashed: < 0)");
+            panel = panel.with_series(Series::from_segments(label, negative, color).dashed());
+        }
+    }
+    panel
+}
