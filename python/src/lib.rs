@@ -61,7 +61,7 @@ fn any_err(e: anyhow::Error) -> PyErr {
     }
 }
 
-/// A value of one of the library's command-line enums, by the name the command line and the TOML files use.
+/// A value of one of the MD enums (which still derive clap's `ValueEnum`), by the name the command line uses.
 fn parse_enum<T: clap::ValueEnum>(name: &str, value: &str) -> PyResult<T> {
     T::from_str(value, false).map_err(|_| {
         let names: Vec<String> = T::value_variants()
@@ -76,14 +76,8 @@ fn parse_enum<T: clap::ValueEnum>(name: &str, value: &str) -> PyResult<T> {
     })
 }
 
-/// The command-line name of an enum value.
-fn enum_name<T: clap::ValueEnum>(value: &T) -> String {
-    value
-        .to_possible_value()
-        .map_or_else(String::new, |p| p.get_name().to_string())
-}
-
-/// A value of one of the study layer's settings enums, by the name the command line uses.
+/// A value of one of the library's or the study layer's enums, by the name the command line and the TOML files
+/// use ([`Named`]).
 fn parse_named<T: Named>(name: &str, value: &str) -> PyResult<T> {
     T::from_name(value).ok_or_else(|| {
         lib_err(Error::invalid(
@@ -255,26 +249,26 @@ impl PyModel {
     ) -> PyResult<Self> {
         Ok(PyModel {
             options: ModelOptions {
-                k_dependence: parse_enum::<KDependence>("model", model)?,
-                normalisation: parse_enum::<Normalisation>("normalisation", normalisation)?,
+                k_dependence: parse_named::<KDependence>("model", model)?,
+                normalisation: parse_named::<Normalisation>("normalisation", normalisation)?,
                 subtract_equilibrium,
                 kick_temperature_noise: kick_t_noise,
-                mean_free_path: parse_enum::<MeanFreePath>("mean-free-path", mean_free_path)?,
-                transport: parse_enum::<TransportModel>("transport", transport)?,
+                mean_free_path: parse_named::<MeanFreePath>("mean-free-path", mean_free_path)?,
+                transport: parse_named::<TransportModel>("transport", transport)?,
                 sonine_correction: sonine,
-                geometry: parse_enum::<GeometryRule>("geometry", geometry)?,
+                geometry: parse_named::<GeometryRule>("geometry", geometry)?,
             },
         })
     }
     /// k dependence of the integrand: "full" or "small-k".
     #[getter]
     fn model(&self) -> String {
-        enum_name(&self.options.k_dependence)
+        self.options.k_dependence.name().to_string()
     }
     /// Normalisation of Eq. (2): "physical" or "literal".
     #[getter]
     fn normalisation(&self) -> String {
-        enum_name(&self.options.normalisation)
+        self.options.normalisation.name().to_string()
     }
     /// Whether the local-equilibrium plateau g_eq is subtracted.
     #[getter]
@@ -289,12 +283,12 @@ impl PyModel {
     /// Mean-free-path definition: "mean-speed" or "thermal-speed".
     #[getter]
     fn mean_free_path(&self) -> String {
-        enum_name(&self.options.mean_free_path)
+        self.options.mean_free_path.name().to_string()
     }
     /// Transport-coefficient set: "elastic-enskog".
     #[getter]
     fn transport(&self) -> String {
-        enum_name(&self.options.transport)
+        self.options.transport.name().to_string()
     }
     /// Whether the Sonine correction of the cooling rate is on.
     #[getter]
@@ -309,7 +303,7 @@ impl PyModel {
     /// The same model with another geometry rule.
     fn with_geometry(&self, geometry: &str) -> PyResult<Self> {
         let mut options = self.options;
-        options.geometry = parse_enum::<GeometryRule>("geometry", geometry)?;
+        options.geometry = parse_named::<GeometryRule>("geometry", geometry)?;
         Ok(PyModel { options })
     }
     /// One line describing the switches, as in the `# model:` header lines of the CSV files.
@@ -351,7 +345,7 @@ fn options_of(
 ) -> PyResult<ModelOptions> {
     let mut options = model.map_or(base, |m| m.options);
     if let Some(g) = geometry {
-        options.geometry = parse_enum::<GeometryRule>("geometry", g)?;
+        options.geometry = parse_named::<GeometryRule>("geometry", g)?;
     }
     Ok(options)
 }
@@ -1196,7 +1190,7 @@ fn phase_slice<'py>(
     model: Option<PyModel>,
     geometry: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let plane: Plane = parse_enum("plane", plane)?;
+    let plane: Plane = parse_named("plane", plane)?;
     let (px, py_param, pf) = plane.parameters();
     let fixed = match fixed {
         None => None,

@@ -15,6 +15,7 @@ pub mod reproduce;
 pub mod state;
 pub mod structure;
 pub mod validate;
+pub mod values;
 
 pub use crate::study::error_chain;
 

@@ -2,7 +2,8 @@
 //! (which build the same settings from Python values), so that both check a value with the same code and name
 //! it with the same message.
 
-use crate::theory::maps::phase::Parameter;
+use crate::theory::maps::phase::{Parameter, Plane};
+use crate::theory::{GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel};
 
 /// A grid of `nx` x `ny` nodes, written `NXxNY` (e.g. `60x60`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -136,5 +137,69 @@ pub trait Named: Sized + Copy + 'static {
             .map(|v| v.name())
             .collect::<Vec<_>>()
             .join(", ")
+    }
+}
+
+/// `impl Named` for an enum: each variant with its name (the kebab-case of the TOML files and the flags).
+macro_rules! named {
+    ($ty:ty { $($variant:path => $name:literal),+ $(,)? }) => {
+        impl Named for $ty {
+            const ALL: &'static [Self] = &[$($variant),+];
+            fn name(self) -> &'static str {
+                match self {
+                    $($variant => $name),+
+                }
+            }
+        }
+    };
+}
+
+named!(KDependence {
+    KDependence::Full => "full",
+    KDependence::SmallK => "small-k",
+});
+named!(Normalisation {
+    Normalisation::Physical => "physical",
+    Normalisation::Literal => "literal",
+});
+named!(MeanFreePath {
+    MeanFreePath::MeanSpeed => "mean-speed",
+    MeanFreePath::ThermalSpeed => "thermal-speed",
+});
+named!(TransportModel {
+    TransportModel::ElasticEnskog => "elastic-enskog",
+});
+named!(GeometryRule {
+    GeometryRule::Normal => "normal",
+    GeometryRule::Frames => "frames",
+    GeometryRule::Axis => "axis",
+});
+named!(Plane {
+    Plane::PhiD => "phi-d",
+    Plane::PhiAlpha => "phi-alpha",
+    Plane::DAlpha => "d-alpha",
+});
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names are the serde (TOML) names, and `from_name` inverts `name`.
+    fn round_trip<T: Named + PartialEq + std::fmt::Debug + serde::Serialize>() {
+        for &v in T::ALL {
+            assert_eq!(T::from_name(v.name()), Some(v));
+            let toml_name = serde_json::to_value(v).unwrap();
+            assert_eq!(toml_name.as_str(), Some(v.name()), "{v:?}");
+        }
+    }
+
+    #[test]
+    fn names_are_the_file_names() {
+        round_trip::<KDependence>();
+        round_trip::<Normalisation>();
+        round_trip::<MeanFreePath>();
+        round_trip::<TransportModel>();
+        round_trip::<GeometryRule>();
+        round_trip::<Plane>();
     }
 }

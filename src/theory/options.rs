@@ -1,10 +1,11 @@
 //! Model switches of the theory (docs/theory.md section 9), with their defaults. They serialise in kebab-case so
-//! that the TOML `[model]` section and the CLI flags spell values alike.
+//! that the TOML `[model]` section and the CLI flags spell values alike (the command line's parsers of them are
+//! in `cli::values`, their names for the bindings in `study::parse`).
 
 use serde::{Deserialize, Serialize};
 
 /// k dependence of the integrand used in the force (docs/theory.md section 9, item 4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KDependence {
     /// Level 1: the full `g_ex(k)` from the closed forms of section 4.5 (default).
@@ -15,7 +16,7 @@ pub enum KDependence {
 }
 
 /// Normalisation of SSW12 Eq. (1)/(2) (docs/theory.md section 9, item 1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Normalisation {
     /// `d^2k/(2 pi)^2` over all four quadrants (default; section 6.3).
@@ -26,7 +27,7 @@ pub enum Normalisation {
 }
 
 /// Mean-free-path definition entering the cutoff `r* = max(2r, l)` (docs/theory.md section 2, item 6 of 9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MeanFreePath {
     /// `l* = <|v|>/omega` (default).
@@ -37,7 +38,7 @@ pub enum MeanFreePath {
 }
 
 /// Transport-coefficient set (docs/theory.md section 3); more sets can be added behind this enum.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TransportModel {
     /// Elastic 2D Enskog, first Sonine approximation (default).
@@ -47,7 +48,7 @@ pub enum TransportModel {
 
 /// How the pressure of the free fluid around an intruder becomes a force when several intruders (and the periodic
 /// images) shape the free space (docs/theory.md section 6.5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GeometryRule {
     /// Proximity-force rule (default): the pressure at each surface point is `p(l)` of the free length `l` of the

@@ -55,24 +55,8 @@ pub(crate) fn figure_1b(
     }
     phis.sort_by(f64::total_cmp);
     let curves = figure_1b_curves(&phis)?;
-    let mut columns = vec!["phi".to_string()];
-    columns.extend(curves.iter().map(|c| csv_name(&c.label)));
-    let rows: Vec<Vec<f64>> = rows_of(&phis, &curves)
-        .iter()
-        .map(Fig1bRow::values)
-        .collect();
-    let csv = layout.data.join("fig1b-force-vs-phi.csv");
-    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
-    write_table(
-        Some(&csv),
-        &header(&[
-            "SSW12 Fig. 1b: F_AB against phi; reference pair L = 200, R = 10, D_AB = 30, alpha = 0.8 unless the column says otherwise",
-            "columns: f_<variant> in T_0/r",
-        ]),
-        &cols,
-        &rows,
-    )?;
-    out.files.push(csv);
+    write_curves(layout, out, &phis, &curves)?;
+    let md = recorded_md(layout, out)?;
     let mut panel = Panel::new(
         "SSW12 Fig. 1b: pair force against packing fraction (L = 200 r, R = 10 r)",
         "packing fraction phi",
@@ -84,21 +68,6 @@ pub(crate) fn figure_1b(
         let s = Series::new(c.label.clone(), scaled(&c.points, CENTI), i);
         panel = panel.with_series(if c.variant { s.dashed() } else { s });
     }
-    // Our MD of the reference pair: the long runs and the quick sweep.
-    let (md, missing) = best_pairs(&MD_PAIR_RUNS, |p| {
-        (p.distance - 30.0).abs() < 1e-9
-            && (p.alpha - 0.8).abs() < 1e-12
-            && p.box_side == 200.0
-            && p.radius == 10.0
-    })?;
-    note_missing(out, "Fig. 1b", &missing);
-    let md_csv = layout.data.join("fig1b-md.csv");
-    write_md_pairs(
-        &md_csv,
-        "SSW12 Fig. 1b, our MD: the reference pair (L = 200, R = 10, D_AB = 30, alpha = 0.8), finished points of the validate folders named in `source`",
-        &md,
-    )?;
-    out.files.push(md_csv);
     let quick = |p: &&RecordedPair| p.source.ends_with("/quick");
     for (k, (label, pick)) in [("MD, long runs", false), ("MD, quick sweep", true)]
         .into_iter()
@@ -119,6 +88,56 @@ pub(crate) fn figure_1b(
     panel = panel.with_y_range(lo, hi);
     draw_lines(layout, out, "fig1b-force-vs-phi", vec![panel], (1100, 700))?;
 
+    summarise(&curves, out);
+    Ok(())
+}
+
+/// fig1b-force-vs-phi.csv: one row per packing fraction, one column per curve.
+fn write_curves(
+    layout: &Layout,
+    out: &mut ReproduceOutput,
+    phis: &[f64],
+    curves: &[LabelledCurve],
+) -> anyhow::Result<()> {
+    let mut columns = vec!["phi".to_string()];
+    columns.extend(curves.iter().map(|c| csv_name(&c.label)));
+    let rows: Vec<Vec<f64>> = rows_of(phis, curves).iter().map(Fig1bRow::values).collect();
+    let csv = layout.data.join("fig1b-force-vs-phi.csv");
+    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
+    write_table(
+        Some(&csv),
+        &header(&[
+            "SSW12 Fig. 1b: F_AB against phi; reference pair L = 200, R = 10, D_AB = 30, alpha = 0.8 unless the column says otherwise",
+            "columns: f_<variant> in T_0/r",
+        ]),
+        &cols,
+        &rows,
+    )?;
+    out.files.push(csv);
+    Ok(())
+}
+
+/// Our MD of the reference pair (the long runs and the quick sweep), written to fig1b-md.csv.
+fn recorded_md(layout: &Layout, out: &mut ReproduceOutput) -> anyhow::Result<Vec<RecordedPair>> {
+    let (md, missing) = best_pairs(&MD_PAIR_RUNS, |p| {
+        (p.distance - 30.0).abs() < 1e-9
+            && (p.alpha - 0.8).abs() < 1e-12
+            && p.box_side == 200.0
+            && p.radius == 10.0
+    })?;
+    note_missing(out, "Fig. 1b", &missing);
+    let md_csv = layout.data.join("fig1b-md.csv");
+    write_md_pairs(
+        &md_csv,
+        "SSW12 Fig. 1b, our MD: the reference pair (L = 200, R = 10, D_AB = 30, alpha = 0.8), finished points of the validate folders named in `source`",
+        &md,
+    )?;
+    out.files.push(md_csv);
+    Ok(md)
+}
+
+/// Two summary statements: the sign pattern of the reference curve and F_0 at phi = 0.66.
+fn summarise(curves: &[LabelledCurve], out: &mut ReproduceOutput) {
     let reference = &curves[0].points;
     let f = |phi| value_at(reference, phi).unwrap_or(f64::NAN);
     let positive_below = reference.iter().filter(|p| p.0 < 0.50).all(|p| p.1 > 0.0);
@@ -148,10 +167,9 @@ pub(crate) fn figure_1b(
         format!(
             "{:+.4} T_0/r (full model), {:+.4} (small-k model)",
             f(0.66),
-            curve_value(&curves, "small-k", 0.66)
+            curve_value(curves, "small-k", 0.66)
         ),
     ));
-    Ok(())
 }
 
 fn curve_value(curves: &[LabelledCurve], label_part: &str, x: f64) -> f64 {

@@ -6,7 +6,7 @@ use super::{draw_lines, row, Layout, ReproduceOutput, Resolution};
 use crate::plot::lines::{LegendPosition, Panel, Series};
 use crate::study::model::ModelSwitches;
 use crate::study::parse::{Fixed, GridSize};
-use crate::study::phase::{self, PhaseSettings};
+use crate::study::phase::{self, PhaseOutput, PhaseSettings};
 use crate::theory::maps::phase::{InterfacePoint, Parameter, Plane};
 use crate::theory::GeometryRule;
 
@@ -85,14 +85,24 @@ pub(crate) fn figure_4_phase(
     for o in [&b, &c, &d] {
         out.files.extend(o.files.iter().cloned());
     }
-    // Fig. 4a: the interface surface as a family of curves phi_c(D_AB), one per alpha.
+    figure_4a(layout, out, &b.surface)?;
+    summarise(&b, &c, &d, out);
+    Ok(())
+}
+
+/// Fig. 4a: the interface surface as a family of curves phi_c(D_AB), one per alpha.
+fn figure_4a(
+    layout: &Layout,
+    out: &mut ReproduceOutput,
+    surface: &[(f64, Vec<InterfacePoint>)],
+) -> anyhow::Result<()> {
     let mut panel = Panel::new(
         "(a) interface surface F_AB = 0: phi_c against D_AB for several alpha",
         "centre distance D_AB / r",
         "packing fraction phi_c",
     )
     .with_legend(LegendPosition::LowerRight);
-    for (i, (alpha, points)) in b.surface.iter().enumerate() {
+    for (i, (alpha, points)) in surface.iter().enumerate() {
         let mut curve: Vec<(f64, f64)> = points
             .iter()
             .filter(|p| p.branch == 0)
@@ -122,6 +132,11 @@ pub(crate) fn figure_4_phase(
         out.missing
             .push("Fig. 4a: the interface surface has no points on this grid".into());
     }
+    Ok(())
+}
+
+/// The interfaces of Fig. 4b-d against docs/theory.md 7.5: three summary statements.
+fn summarise(b: &PhaseOutput, c: &PhaseOutput, d: &PhaseOutput, out: &mut ReproduceOutput) {
     let i = &c.slice.interface;
     out.summary.push(row(
         "Fig. 4c: interface phi_c(alpha) at D_AB = 30 (phase slice)",
@@ -160,5 +175,4 @@ pub(crate) fn figure_4_phase(
             d.slice.interface.len()
         ),
     ));
-    Ok(())
 }

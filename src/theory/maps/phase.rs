@@ -26,9 +26,7 @@ pub trait PairForceModel: Sync {
 }
 
 /// The plane of a slice: `x-y` parameters, the third fixed.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Plane {
     /// x = phi, y = D_AB; alpha fixed.
