@@ -586,67 +586,9 @@ fn draw(
     } else {
         1.0
     };
-    let mut disks = Vec::new();
-    for (i, c) in resolved.configuration.intruders().iter().enumerate() {
-        disks.push(Disk {
-            center: (c.center[0], c.center[1]),
-            radius: c.radius,
-            filled: true,
-        });
-        disks.push(Disk {
-            center: (c.center[0], c.center[1]),
-            radius: field.exclusion_radius(i),
-            filled: false,
-        });
-    }
-    let mut lines = Vec::new();
-    let mut first = true;
-    for t in map.trajectories.iter().filter(|t| t.path.points.len() > 1) {
-        lines.push(Overlay {
-            points: t.path.points.iter().map(|p| (p[0], p[1])).collect(),
-            label: if std::mem::take(&mut first) {
-                "trajectories (overdamped)".into()
-            } else {
-                String::new()
-            },
-            dashed: false,
-            colour: RGBColor(70, 110, 200),
-        });
-    }
-    if !map.attractive_outline.is_empty() {
-        lines.push(Overlay {
-            points: segments_to_polyline(&map.attractive_outline),
-            label: "attractive subdomain boundary".into(),
-            dashed: false,
-            colour: RGBColor(220, 30, 30),
-        });
-    }
-    let mut points = Vec::new();
-    let mut labelled = Vec::new();
-    for e in &map.equilibria {
-        let (marker, colour) = kind_marker(e.kind);
-        // Label only the first point of each kind (a legend by example); the rest carry the marker alone.
-        let text = if labelled.contains(&e.kind) {
-            String::new()
-        } else {
-            labelled.push(e.kind);
-            format!(" {} equilibrium", e.kind)
-        };
-        points.push(MarkedPoint {
-            position: (e.position[0], e.position[1]),
-            text,
-            marker,
-            colour,
-        });
-    }
-    for p in table {
-        points.push(MarkedPoint {
-            position: (p.x, p.y),
-            text: format!(" {}", p.name),
-            marker: Marker::Square,
-            colour: RGBColor(90, 90, 90),
-        });
-    }
+    let disks = disks(resolved, field);
+    let lines = overlay_lines(map);
+    let points = marked_points(map, table);
     let point = &resolved.point;
     let figure = FieldFigure {
         title: format!(
@@ -680,4 +622,80 @@ fn draw(
     };
     draw_field(path, &figure)?;
     Ok(())
+}
+
+/// The fixed intruders (filled) and their exclusion zones (open).
+fn disks(resolved: &Resolved, field: &TestIntruderField) -> Vec<Disk> {
+    let mut disks = Vec::new();
+    for (i, c) in resolved.configuration.intruders().iter().enumerate() {
+        disks.push(Disk {
+            center: (c.center[0], c.center[1]),
+            radius: c.radius,
+            filled: true,
+        });
+        disks.push(Disk {
+            center: (c.center[0], c.center[1]),
+            radius: field.exclusion_radius(i),
+            filled: false,
+        });
+    }
+    disks
+}
+
+/// The trajectories and the outline of the attractive subdomains.
+fn overlay_lines(map: &FieldMap) -> Vec<Overlay> {
+    let mut lines = Vec::new();
+    let mut first = true;
+    for t in map.trajectories.iter().filter(|t| t.path.points.len() > 1) {
+        lines.push(Overlay {
+            points: t.path.points.iter().map(|p| (p[0], p[1])).collect(),
+            label: if std::mem::take(&mut first) {
+                "trajectories (overdamped)".into()
+            } else {
+                String::new()
+            },
+            dashed: false,
+            colour: RGBColor(70, 110, 200),
+        });
+    }
+    if !map.attractive_outline.is_empty() {
+        lines.push(Overlay {
+            points: segments_to_polyline(&map.attractive_outline),
+            label: "attractive subdomain boundary".into(),
+            dashed: false,
+            colour: RGBColor(220, 30, 30),
+        });
+    }
+    lines
+}
+
+/// The equilibria (a marker per kind, the first of each kind labelled) and the table points.
+fn marked_points(map: &FieldMap, table: &[PointForce]) -> Vec<MarkedPoint> {
+    let mut points = Vec::new();
+    let mut labelled = Vec::new();
+    for e in &map.equilibria {
+        let (marker, colour) = kind_marker(e.kind);
+        // Label only the first point of each kind (a legend by example); the rest carry the marker alone.
+        let text = if labelled.contains(&e.kind) {
+            String::new()
+        } else {
+            labelled.push(e.kind);
+            format!(" {} equilibrium", e.kind)
+        };
+        points.push(MarkedPoint {
+            position: (e.position[0], e.position[1]),
+            text,
+            marker,
+            colour,
+        });
+    }
+    for p in table {
+        points.push(MarkedPoint {
+            position: (p.x, p.y),
+            text: format!(" {}", p.name),
+            marker: Marker::Square,
+            colour: RGBColor(90, 90, 90),
+        });
+    }
+    points
 }
