@@ -63,6 +63,38 @@ pub struct Args {
     /// `geometry`, default normal). With --rebuild, the report of the saved run is rebuilt under this rule.
     #[arg(long, value_enum, conflicts_with_all = ["resume", "compare_geometry"])]
     pub geometry: Option<crate::theory::GeometryRule>,
+    /// Run only shard K of N of a full-mode plan (K from 1, as $SLURM_ARRAY_TASK_ID of `--array=1-N`): the
+    /// replicas u (point by point, replica by replica) with u mod N = K - 1, seeds as in a single-process run,
+    /// into DIR/shards/K of --out DIR; with --resume DIR instead of --plan/--out, continue (or start) shard K of
+    /// that sharded run folder. Always full mode. docs/md-engine.md, "Sharded runs and Slurm".
+    #[arg(long, value_name = "K/N", conflicts_with_all = ["quick", "rebuild", "compare_geometry", "merge", "slurm", "force"])]
+    pub shard: Option<String>,
+    /// Merge the finished shards of the sharded run folder DIR into DIR's report, CSV and figures (the
+    /// statistics bitwise those of a single-process run of the same replicas); says which shards are missing,
+    /// running or unfinished. Never writes into DIR/shards.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["quick", "full", "plan", "out", "rebuild", "resume", "compare_geometry", "minutes", "target_error", "replicas", "seed", "force", "geometry"])]
+    pub merge: Option<PathBuf>,
+    /// Write Slurm scripts for the plan into --out DIR: DIR/slurm/run.sbatch (a job array, one task per shard,
+    /// each `validate --resume DIR --shard $SLURM_ARRAY_TASK_ID/N`, requeueable) and DIR/slurm/merge.sbatch (to
+    /// submit with --dependency=afterok on the array). Prints the estimated core-hours per point first.
+    #[arg(long, conflicts_with_all = ["quick", "rebuild", "resume", "compare_geometry", "force"])]
+    pub slurm: bool,
+    /// With --slurm: the partition of the jobs.
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// With --slurm: the time limit of each array task, HH:MM:SS or D-HH:MM:SS.
+    #[arg(long, value_name = "HH:MM:SS", requires = "slurm")]
+    pub time: Option<String>,
+    /// With --slurm: CPUs per array task (a shard's replicas run in parallel on them; default 1).
+    #[arg(long, requires = "slurm")]
+    pub cpus_per_task: Option<usize>,
+    /// With --slurm: the number of shards N (default: one per replica of the plan, points x replicas).
+    #[arg(long, requires = "slurm")]
+    pub shards: Option<usize>,
+    /// With --slurm: submit both scripts with `sbatch --parsable` (the merge with --dependency=afterok on the
+    /// array) and print the job ids.
+    #[arg(long, requires = "slurm")]
+    pub submit: bool,
 }
 
 /// The plan and mode saved in the run folder `dir`.
@@ -212,19 +244,9 @@ fn utc_now() -> String {
     )
 }
 
-/// Set up a new run folder from the arguments: the plan (with overrides), the mode, and the folder holding
-/// what a rebuild or a resume needs (the plan and the mode).
-/// The plan, mode and folder of a new run, with the plan's reference pairs (loaded before the folder is made, so
-/// that a bad `pair_references` is refused before anything runs).
-fn new_run(
-    args: &Args,
-) -> anyhow::Result<(
-    ValidationPlan,
-    Mode,
-    crate::io::folder::RunFolderGuard,
-    Vec<ReferencePair>,
-)> {
-    let mode = if args.full { Mode::Full } else { Mode::Quick };
+/// The plan of a new run from the arguments: the plan file (or the default plan) with the flags' overrides,
+/// checked (errors name the flag).
+fn plan_of(args: &Args) -> anyhow::Result<ValidationPlan> {
     let mut plan = match &args.plan {
         Some(p) => {
             let plan = ValidationPlan::load(p)?;
@@ -265,6 +287,23 @@ fn new_run(
         },
         other => other,
     })?;
+    Ok(plan)
+}
+
+/// Set up a new run folder from the arguments: the plan (with overrides), the mode, and the folder holding
+/// what a rebuild or a resume needs (the plan and the mode).
+/// The plan, mode and folder of a new run, with the plan's reference pairs (loaded before the folder is made, so
+/// that a bad `pair_references` is refused before anything runs).
+fn new_run(
+    args: &Args,
+) -> anyhow::Result<(
+    ValidationPlan,
+    Mode,
+    crate::io::folder::RunFolderGuard,
+    Vec<ReferencePair>,
+)> {
+    let mode = if args.full { Mode::Full } else { Mode::Quick };
+    let plan = plan_of(args)?;
     let references = plan.reference_pairs()?;
     // Every point's state and placement checked before the folder is made or replaced.
     crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
@@ -319,14 +358,13 @@ fn flag_of(key: &str) -> String {
 
 /// The plan as saved in a run folder.
 fn plan_text(plan: &ValidationPlan) -> String {
-    // Serialising plain numbers, strings and lists cannot fail.
-    toml::to_string_pretty(plan).unwrap_or_default()
+    plan.to_toml()
 }
 
 /// The digest of a plan (of its saved text, so that an edited `plan.toml` is told from the one the run began
 /// with).
 fn plan_digest(plan: &ValidationPlan) -> u64 {
-    crate::io::atomic::fnv1a64(plan_text(plan).as_bytes())
+    plan.digest()
 }
 
 /// Run `grancasimir validate`.
@@ -336,6 +374,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if let Some(sources) = &args.compare_geometry {
         return compare_geometry(sources, args.out.as_deref());
+    }
+    if let Some(dir) = &args.merge {
+        return merge(dir);
+    }
+    if args.slurm {
+        return slurm(&args);
+    }
+    if let Some(spec) = &args.shard {
+        return shard(&args, spec);
     }
     let (plan, mode, guard, references, command) = match &args.resume {
         Some(dir) => {
@@ -428,5 +475,246 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    Ok(())
+}
+
+/// `validate --shard K/N`: run (or, with `--resume DIR`, continue) one shard of a sharded full-mode run.
+fn shard(args: &Args, text: &str) -> anyhow::Result<()> {
+    use crate::validation::shard::{run_shard, ShardSpec, ShardedFolder};
+    let spec = ShardSpec::parse(text)?;
+    let (folder, plan, resume) = match &args.resume {
+        Some(dir) => {
+            let folder = ShardedFolder::new(dir);
+            let plan = folder.load_plan("--resume")?;
+            (folder, plan, true)
+        }
+        None => {
+            let Some(out) = &args.out else {
+                return Err(Error::invalid(
+                    "--shard",
+                    "needs --out DIR (the sharded run folder; shard K writes into DIR/shards/K), or --resume DIR \
+                     to continue a shard of an existing sharded run folder",
+                )
+                .into());
+            };
+            let plan = plan_of(args)?;
+            crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
+                Some(p) => crate::io::config::in_file(e, p),
+                None => e,
+            })?;
+            spec.check_units(crate::validation::shard::units(&plan)?.len(), "--shard")?;
+            let folder = ShardedFolder::new(out);
+            folder.prepare(&plan)?;
+            (folder, plan, false)
+        }
+    };
+    let tag = format!("shard {}/{}", spec.index, spec.count);
+    eprintln!(
+        "validate ({tag}, full mode): {} intervals per replica; results in {}",
+        plan.intervals_per_replica(),
+        folder.shard_dir(spec.index).display()
+    );
+    let done = run_shard(&folder, &plan, spec, resume, &|m: &str| {
+        eprintln!("{tag}: {m}")
+    })?;
+    eprintln!(
+        "{tag}: finished, {} replicas; once every shard finished: grancasimir validate --merge {}",
+        done.len(),
+        folder.dir().display()
+    );
+    Ok(())
+}
+
+/// `validate --merge DIR`: combine the finished shards into DIR's report.
+fn merge(dir: &std::path::Path) -> anyhow::Result<()> {
+    use crate::validation::shard::{merge, ShardState, ShardedFolder};
+    let folder = ShardedFolder::new(dir);
+    let merged = merge(&folder)?;
+    for s in &merged.shards {
+        eprintln!("{s}");
+    }
+    if merged.outcome.points.is_empty() {
+        return Err(Error::invalid(
+            "--merge",
+            format!(
+                "{}: no shard has finished a replica yet; nothing to merge",
+                dir.display()
+            ),
+        )
+        .into());
+    }
+    let _lock = crate::io::folder::RunLock::acquire(dir)?;
+    let plan = &merged.plan;
+    let points = dir.join("points");
+    std::fs::create_dir_all(&points).map_err(|e| Error::io(&points, e))?;
+    for p in &merged.outcome.points {
+        crate::io::checkpoint::save_json(&points.join(format!("{}.json", p.label)), p)?;
+    }
+    for (label, replica, log) in &merged.logs {
+        let to = points.join(label).join(format!("replica-{replica}.csv"));
+        std::fs::create_dir_all(points.join(label)).map_err(|e| Error::io(&points, e))?;
+        let text = std::fs::read_to_string(log).map_err(|e| Error::io(log, e))?;
+        crate::io::folder::write_result(&to, &text)?;
+    }
+    let command = this_command();
+    crate::io::folder::write_result(&dir.join("command"), &format!("{command}\n"))?;
+    let report = build_report(plan, &merged.outcome, &plan.reference_pairs()?)?;
+    let provenance = Provenance {
+        command,
+        commit: commit(),
+        date: utc_now(),
+    };
+    let files = write_report(dir, plan, &merged.outcome, &report, &provenance)?;
+    println!(
+        "{}",
+        crate::validation::report::markdown(plan, &merged.outcome, &report, &provenance)
+    );
+    let pending: Vec<String> = merged
+        .shards
+        .iter()
+        .filter(|s| s.state != ShardState::Finished)
+        .map(|s| s.shard.to_string())
+        .collect();
+    if pending.is_empty() {
+        eprintln!(
+            "merged all {} shards into {} ({} files)",
+            merged.shards.len(),
+            dir.display(),
+            files.len()
+        );
+    } else {
+        eprintln!(
+            "merge incomplete: shards {} have not finished (see above); the report holds the {} finished \
+             replicas only (points with missing replicas marked interrupted); merge again when they finish",
+            pending.join(", "),
+            merged.logs.len()
+        );
+    }
+    Ok(())
+}
+
+/// `validate --slurm`: the cost estimate, then the job-array and merge scripts (and, with --submit, the jobs).
+fn slurm(args: &Args) -> anyhow::Result<()> {
+    use crate::validation::estimate::{cost_table, estimate_costs};
+    use crate::validation::shard::{units, ShardSpec, ShardedFolder};
+    use crate::validation::slurm::{
+        array_script, merge_script, parsable_job_id, shell_quote, SlurmSettings,
+    };
+    let Some(out) = &args.out else {
+        return Err(Error::invalid(
+            "--slurm",
+            "needs --out DIR: the sharded run folder that the array's tasks write into (DIR/shards/K) and the \
+             merge job reads; give an absolute or relative path, e.g. --out runs/sweep",
+        )
+        .into());
+    };
+    let plan = plan_of(args)?;
+    crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
+        Some(p) => crate::io::config::in_file(e, p),
+        None => e,
+    })?;
+    let replicas = units(&plan)?.len();
+    let shards = args.shards.unwrap_or(replicas);
+    if shards == 0 {
+        return Err(Error::out_of_range(
+            "--shards",
+            0.0,
+            format!("1 <= shards <= {replicas} (the replicas of the plan in all)"),
+        )
+        .into());
+    }
+    ShardSpec {
+        index: 1,
+        count: shards,
+    }
+    .check_units(replicas, "--shards")?;
+    let settings = SlurmSettings {
+        shards,
+        partition: args.partition.clone(),
+        time: args.time.clone(),
+        cpus_per_task: args.cpus_per_task.unwrap_or(1),
+    };
+    settings.validate()?;
+    let recorded = std::path::Path::new("data/validation");
+    let costs = estimate_costs(&plan, recorded)?;
+    println!("{}", cost_table(&plan, &costs));
+    let folder = ShardedFolder::new(out);
+    folder.prepare(&plan)?;
+    let dir = std::fs::canonicalize(out).map_err(|e| Error::io(out, e))?;
+    let binary = std::env::current_exe()
+        .and_then(std::fs::canonicalize)
+        .map_err(|e| Error::io("the running grancasimir binary", e))?;
+    let scripts = dir.join("slurm");
+    std::fs::create_dir_all(&scripts).map_err(|e| Error::io(&scripts, e))?;
+    let run_path = scripts.join("run.sbatch");
+    let merge_path = scripts.join("merge.sbatch");
+    crate::io::folder::write_result(&run_path, &array_script(&binary, &dir, &settings))?;
+    crate::io::folder::write_result(&merge_path, &merge_script(&binary, &dir, &settings))?;
+    println!(
+        "wrote {} (a job array of {shards} tasks, one per shard) and {}",
+        run_path.display(),
+        merge_path.display()
+    );
+    let by_hand = format!(
+        "jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}",
+        shell_quote(&run_path),
+        shell_quote(&merge_path)
+    );
+    if !args.submit {
+        let installed = std::process::Command::new("sbatch")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        println!("submit with: {by_hand}");
+        if !installed {
+            println!(
+                "(sbatch is not installed here: copy the folder to a Slurm cluster, or run the shards by hand: \
+                 for k in $(seq 1 {shards}); do {} validate --resume {} --shard $k/{shards} & done; wait; {} \
+                 validate --merge {})",
+                shell_quote(&binary),
+                shell_quote(&dir),
+                shell_quote(&binary),
+                shell_quote(&dir)
+            );
+        }
+        return Ok(());
+    }
+    let submit = |extra: &[String], script: &std::path::Path| -> anyhow::Result<u64> {
+        let out = std::process::Command::new("sbatch")
+            .arg("--parsable")
+            .args(extra)
+            .arg(script)
+            .output()
+            .map_err(|e| {
+                Error::invalid(
+                    "--submit",
+                    format!(
+                        "cannot run sbatch ({e}); is Slurm installed? The scripts are written: {by_hand}"
+                    ),
+                )
+            })?;
+        let text = String::from_utf8_lossy(&out.stdout);
+        match parsable_job_id(&text) {
+            Some(id) if out.status.success() => Ok(id),
+            _ => Err(Error::invalid(
+                "--submit",
+                format!(
+                    "sbatch {} failed ({}): {}{}",
+                    script.display(),
+                    out.status,
+                    text.trim(),
+                    String::from_utf8_lossy(&out.stderr).trim()
+                ),
+            )
+            .into()),
+        }
+    };
+    let array = submit(&[], &run_path)?;
+    let merge = submit(&[format!("--dependency=afterok:{array}")], &merge_path)?;
+    println!(
+        "submitted: array job {array} (tasks {array}_1 .. {array}_{shards}), merge job {merge} \
+         (--dependency=afterok:{array})"
+    );
+    println!("array_job_id={array}\nmerge_job_id={merge}");
     Ok(())
 }

@@ -14,11 +14,14 @@
 //! * The theory is evaluated at the measured steady temperature: forces are proportional to the temperature
 //!   (docs/theory.md 6.3), so the theory value in `T_0/r` is multiplied by `T_s/T_0`.
 
+pub mod estimate;
 pub mod geometry;
 pub mod plan;
 pub mod recorded;
 pub mod report;
 pub mod run;
+pub mod shard;
+pub mod slurm;
 
 pub use plan::{Mode, ReferencePair, ValidationPlan};
 pub use run::{run_plan, PointOutcome, RunFolder, StopCause, ValidationOutcome};

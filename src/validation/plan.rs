@@ -166,6 +166,29 @@ impl ValidationPlan {
         })
     }
 
+    /// The plan as saved in a run folder's `plan.toml`.
+    pub fn to_toml(&self) -> String {
+        // Serialising plain numbers, strings and lists cannot fail.
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The digest of the plan: FNV-1a 64 of its saved text ([`ValidationPlan::to_toml`]), so that an edited
+    /// `plan.toml` is told from the one a run began with, and shards of different plans are told apart.
+    pub fn digest(&self) -> u64 {
+        crate::io::atomic::fnv1a64(self.to_toml().as_bytes())
+    }
+
+    /// The seed of replica `replica` of the point at position `point_index` of [`ValidationPlan::points`]:
+    /// `seed + 1000 point_index + replica`.
+    pub fn replica_seed(&self, point_index: usize, replica: usize) -> u64 {
+        self.seed + 1000 * point_index as u64 + replica as u64
+    }
+
+    /// Full mode: the intervals each replica runs, `full_intervals / replicas` rounded up.
+    pub fn intervals_per_replica(&self) -> usize {
+        self.full_intervals.div_ceil(self.replicas.max(1))
+    }
+
     /// The model switches of the theory side of the report: the defaults with the plan's geometry rule.
     pub fn model_options(&self) -> ModelOptions {
         ModelOptions {

@@ -103,14 +103,15 @@ pub struct ValidationOutcome {
 /// Progress report: fraction of the whole plan done (0..1) and a short message.
 pub type Progress<'a> = &'a (dyn Fn(f64, &str) + Sync);
 
-fn pair_series(sim: &Simulation, point: &PlanPoint) -> Vec<f64> {
+/// The per-interval pair estimator `F_AB = (f_B - f_A) . e_AB / 2` of a pair point's records (T_0/r).
+fn pair_series(records: &[IntervalRecord], point: &PlanPoint) -> Vec<f64> {
     let intruders = point.configuration.intruders();
     let l = point.configuration.box_side();
     let dx = crate::geometry::minimum_image(intruders[1].center[0] - intruders[0].center[0], l);
     let dy = crate::geometry::minimum_image(intruders[1].center[1] - intruders[0].center[1], l);
     let d = dx.hypot(dy);
     let e = [dx / d, dy / d];
-    sim.records()
+    records
         .iter()
         .map(|r| {
             0.5 * ((r.force[1][0] - r.force[0][0]) * e[0] + (r.force[1][1] - r.force[0][1]) * e[1])
@@ -118,21 +119,28 @@ fn pair_series(sim: &Simulation, point: &PlanPoint) -> Vec<f64> {
         .collect()
 }
 
-fn target_statistics(sims: &[Simulation], point: &PlanPoint) -> Option<SeriesStatistics> {
-    let parts: Vec<SeriesStatistics> = sims
+/// The watched quantity of a point (the pair estimator, `f_x` on A for a triple, none for an intruder-free run),
+/// per replica from its records and combined in replica order.
+fn target_statistics_of(
+    records: &[&[IntervalRecord]],
+    point: &PlanPoint,
+) -> Option<SeriesStatistics> {
+    let parts: Vec<SeriesStatistics> = records
         .iter()
-        .map(|s| match point.kind {
-            PointKind::Pair => Some(SeriesStatistics::of(&pair_series(s, point))),
+        .map(|r| match point.kind {
+            PointKind::Pair => Some(SeriesStatistics::of(&pair_series(r, point))),
             PointKind::TripleX | PointKind::TripleY => Some(SeriesStatistics::of(
-                &s.records()
-                    .iter()
-                    .map(|r| r.force[0][0])
-                    .collect::<Vec<_>>(),
+                &r.iter().map(|r| r.force[0][0]).collect::<Vec<_>>(),
             )),
             PointKind::Bulk => None,
         })
         .collect::<Option<_>>()?;
     Some(SeriesStatistics::combine(&parts))
+}
+
+fn target_statistics(sims: &[Simulation], point: &PlanPoint) -> Option<SeriesStatistics> {
+    let records: Vec<&[IntervalRecord]> = sims.iter().map(Simulation::records).collect();
+    target_statistics_of(&records, point)
 }
 
 /// The files of a validation run folder `DIR`, so that an interrupted run loses nothing it measured and can be
@@ -381,14 +389,14 @@ fn data_error(path: &Path, message: impl Into<String>) -> Error {
 pub type IntervalForces = (Vec<String>, Vec<Vec<[f64; 2]>>);
 
 /// The per-interval CSV of one replica, appended as intervals are measured.
-struct IntervalLog {
+pub(super) struct IntervalLog {
     path: PathBuf,
     file: std::io::BufWriter<std::fs::File>,
     written: usize,
 }
 
 impl IntervalLog {
-    fn create(path: &Path, sim: &Simulation) -> Result<Self> {
+    pub(super) fn create(path: &Path, sim: &Simulation) -> Result<Self> {
         let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
         let mut log = IntervalLog {
             path: path.to_path_buf(),
@@ -409,7 +417,7 @@ impl IntervalLog {
     }
 
     /// Write the records not yet written, and flush.
-    fn append(&mut self, sim: &Simulation) -> Result<()> {
+    pub(super) fn append(&mut self, sim: &Simulation) -> Result<()> {
         for r in &sim.records()[self.written..] {
             writeln!(self.file, "{}", r.csv_row()).map_err(|e| Error::io(&self.path, e))?;
         }
@@ -442,8 +450,8 @@ pub fn run_point(
     let started = Instant::now();
     let state = StatePoint::new(point.phi, plan.alpha)?;
     let settings = plan.md_settings(point.structure);
-    let seeds: Vec<u64> = (0..plan.replicas as u64)
-        .map(|i| plan.seed + 1000 * index as u64 + i)
+    let seeds: Vec<u64> = (0..plan.replicas)
+        .map(|i| plan.replica_seed(index, i))
         .collect();
     let digests: Vec<u64> = seeds
         .iter()
@@ -474,7 +482,7 @@ pub fn run_point(
     let mut last_save = Instant::now();
     let per_replica_limit = match mode {
         Mode::Quick => usize::MAX,
-        Mode::Full => plan.full_intervals.div_ceil(plan.replicas),
+        Mode::Full => plan.intervals_per_replica(),
     };
     let chunk = 5usize;
     let stop = loop {
@@ -548,9 +556,28 @@ fn outcome(
     elapsed: Duration,
 ) -> Result<PointOutcome> {
     let results: Vec<Results> = sims.iter().map(Simulation::results).collect();
-    let combined = Results::combine(&results)?;
+    let records: Vec<&[IntervalRecord]> = sims.iter().map(Simulation::records).collect();
+    outcome_of(plan, point, &results, &records, seeds, stop, elapsed)
+}
+
+/// The outcome of a point from each replica's results and interval records, combined in the order given (replica
+/// order): the one place where replicas are combined, so that a point merged from shards
+/// ([`super::shard`]) has bitwise the statistics of a single-process run of the same replicas.
+///
+/// # Errors
+/// No replicas, or replicas with different intruders.
+pub(super) fn outcome_of(
+    plan: &ValidationPlan,
+    point: &PlanPoint,
+    results: &[Results],
+    records: &[&[IntervalRecord]],
+    seeds: &[u64],
+    stop: StopCause,
+    elapsed: Duration,
+) -> Result<PointOutcome> {
+    let combined = Results::combine(results)?;
     let pair_force = if point.kind == PointKind::Pair {
-        target_statistics(sims, point)
+        target_statistics_of(records, point)
     } else {
         None
     };

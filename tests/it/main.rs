@@ -10,5 +10,6 @@ mod md;
 mod reproduce;
 mod safety;
 mod safety_cases;
+mod shards;
 mod theory;
 mod validate;
