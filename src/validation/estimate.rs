@@ -69,9 +69,9 @@ pub struct PointCost {
     pub source: CostSource,
 }
 
-/// Pair points recorded under `root` (folders with a `plan.toml` and finished `points/<label>.json`), with the
-/// plan each was run with.
-fn recorded_pairs(root: &Path) -> Vec<(PathBuf, ValidationPlan, PointOutcome)> {
+/// Points recorded under `root` (folders with a `plan.toml` and finished `points/<label>.json`; pairs with a
+/// pair-force error), with the plan each was run with.
+fn recorded_points(root: &Path) -> Vec<(PathBuf, ValidationPlan, PointOutcome)> {
     let mut folders = Vec::new();
     let mut stack = vec![(root.to_path_buf(), 0)];
     while let Some((dir, depth)) = stack.pop() {
@@ -100,13 +100,12 @@ fn recorded_pairs(root: &Path) -> Vec<(PathBuf, ValidationPlan, PointOutcome)> {
         let Ok(points) = plan.points() else {
             continue;
         };
-        for p in points.iter().filter(|p| p.kind == PointKind::Pair) {
+        for p in &points {
             if let Ok(Some(o)) = run.load_finished(&p.label) {
-                if o.pair_force
-                    .is_some_and(|f| f.samples > 1 && f.standard_error > 0.0)
-                    && o.wall_seconds > 0.0
-                    && o.collisions > 0
-                {
+                let error_known = p.kind != PointKind::Pair
+                    || o.pair_force
+                        .is_some_and(|f| f.samples > 1 && f.standard_error > 0.0);
+                if error_known && o.wall_seconds > 0.0 && o.collisions > 0 {
                     out.push((folder.clone(), plan.clone(), o));
                 }
             }
@@ -115,12 +114,21 @@ fn recorded_pairs(root: &Path) -> Vec<(PathBuf, ValidationPlan, PointOutcome)> {
     out
 }
 
-/// Whether a recorded plan ran the same pair system as `plan` (geometry, restitution, driving, `tau`).
-fn same_system(a: &ValidationPlan, b: &ValidationPlan) -> bool {
-    a.alpha == b.alpha
+/// Whether a recorded plan ran the same system as `plan` for a point of `kind` (geometry, restitution, driving,
+/// `tau`; the intruders only where the point has them).
+fn same_system(a: &ValidationPlan, b: &ValidationPlan, kind: PointKind) -> bool {
+    let intruders = match kind {
+        PointKind::Bulk => true,
+        PointKind::Pair => a.radius == b.radius && a.distance == b.distance,
+        PointKind::TripleX | PointKind::TripleY => {
+            a.radius == b.radius
+                && a.distance == b.distance
+                && a.triple_distances == b.triple_distances
+        }
+    };
+    intruders
+        && a.alpha == b.alpha
         && a.box_side == b.box_side
-        && a.radius == b.radius
-        && a.distance == b.distance
         && a.tau == b.tau
         && a.kick_rate == b.kick_rate
         && a.schedule == b.schedule
@@ -132,7 +140,7 @@ fn same_system(a: &ValidationPlan, b: &ValidationPlan) -> bool {
 /// # Errors
 /// An invalid plan geometry or a theory evaluation that fails.
 pub fn estimate_costs(plan: &ValidationPlan, recorded_root: &Path) -> Result<Vec<PointCost>> {
-    let recorded = recorded_pairs(recorded_root);
+    let recorded = recorded_points(recorded_root);
     let configuration = plan.pair();
     let mut costs = Vec::new();
     for p in plan.points()? {
@@ -140,14 +148,12 @@ pub fn estimate_costs(plan: &ValidationPlan, recorded_root: &Path) -> Result<Vec
         let per_interval = plan.tau * disks as f64 / 2.0;
         let warmup = plan.replicas as f64 * WARMUP_PER_DISK * disks as f64 / 2.0;
         let planned = plan.intervals_per_replica() as f64 * plan.replicas as f64 * per_interval;
-        let best = (p.kind == PointKind::Pair)
-            .then(|| {
-                recorded
-                    .iter()
-                    .filter(|(_, rp, o)| same_system(rp, plan) && (o.phi - p.phi).abs() < 1e-12)
-                    .max_by_key(|(_, _, o)| o.collisions)
+        let best = recorded
+            .iter()
+            .filter(|(_, rp, o)| {
+                o.kind == p.kind && same_system(rp, plan, p.kind) && (o.phi - p.phi).abs() < 1e-12
             })
-            .flatten();
+            .max_by_key(|(_, _, o)| o.collisions);
         let (speed, source, temperature, variance_per_collision) = match best {
             Some((folder, _, o)) => {
                 let se = o.pair_force.map_or(0.0, |f| f.standard_error);
@@ -216,10 +222,13 @@ pub fn cost_table(plan: &ValidationPlan, costs: &[PointCost]) -> String {
                 folder,
                 intervals,
                 standard_error,
-            } => format!(
+            } if c.force.is_some() => format!(
                 "measured: {} ({intervals} intervals, F_AB error {standard_error:.4})",
                 folder.display()
             ),
+            CostSource::Recorded {
+                folder, intervals, ..
+            } => format!("speed measured: {} ({intervals} intervals)", folder.display()),
             CostSource::RoughModel => format!(
                 "rough model (sigma per interval {ROUGH_SIGMA} T_0/r, uncorrelated; {ROUGH_SPEED:.0e} collisions per \
                  core-s)"
