@@ -80,6 +80,73 @@ pub struct Args {
     /// Independent replicas (seeds seed, seed+1, ...) run in parallel and combined.
     #[arg(long)]
     pub replicas: Option<usize>,
+    /// Write trajectory frames of replica 0 to FILE in extended XYZ (intruders and disks, positions,
+    /// velocities, radii, the box; OVITO and ASE read it), one frame at the end of every --every intervals; with
+    /// --resume the frames are appended. docs/md-engine.md, "Trajectories".
+    #[arg(long, value_name = "FILE")]
+    pub trajectory: Option<PathBuf>,
+    /// With --trajectory: a frame every this many intervals (default 1).
+    #[arg(long, value_name = "INTERVALS", requires = "trajectory")]
+    pub every: Option<usize>,
+}
+
+/// Where `md --trajectory` writes and how often.
+#[derive(Debug, Clone)]
+struct TrajectorySpec {
+    path: PathBuf,
+    every: usize,
+    append: bool,
+}
+
+/// The trajectory writer of one replica: frames at interval boundaries.
+struct TrajectoryWriter {
+    path: PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+    every: usize,
+    intruders: Vec<([f64; 2], f64)>,
+}
+
+impl TrajectoryWriter {
+    fn open(spec: &TrajectorySpec, geometry: &Configuration) -> anyhow::Result<Self> {
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .write(true)
+            .append(spec.append)
+            .truncate(!spec.append)
+            .open(&spec.path)
+            .map_err(|e| crate::Error::io(&spec.path, e))?;
+        Ok(TrajectoryWriter {
+            path: spec.path.clone(),
+            file: std::io::BufWriter::new(file),
+            every: spec.every,
+            intruders: geometry
+                .intruders()
+                .iter()
+                .map(|i| (i.center, i.radius))
+                .collect(),
+        })
+    }
+
+    /// A frame if the interval count is a multiple of `every`.
+    fn record(&mut self, sim: &Simulation) -> anyhow::Result<()> {
+        let interval = sim.records().len();
+        if !interval.is_multiple_of(self.every) {
+            return Ok(());
+        }
+        let engine = sim.engine();
+        let disks = engine.positions_and_velocities();
+        let frame = crate::io::xyz::Frame {
+            box_side: engine.box_side(),
+            time: engine.time(),
+            interval,
+            intruders: &self.intruders,
+            disks: &disks,
+            disk_radius: engine.disk_radius(),
+        };
+        crate::io::xyz::write_frame(&mut self.file, &frame)
+            .and_then(|()| self.file.flush())
+            .map_err(|e| crate::Error::io(&self.path, e).into())
+    }
 }
 
 /// What `run.json` holds: everything needed to set up a run again or resume it.
@@ -219,6 +286,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     description.settings.validate().map_err(flag_error)?;
     let replicas = description.replicas;
     let digest = description_digest(&description);
+    let trajectory = match &args.trajectory {
+        Some(path) => {
+            let every = args.every.unwrap_or(1);
+            if every == 0 {
+                return Err(crate::Error::out_of_range(
+                    "--every",
+                    0.0,
+                    "every >= 1 (intervals between trajectory frames)",
+                )
+                .into());
+            }
+            Some(TrajectorySpec {
+                path: path.clone(),
+                every,
+                append: !fresh,
+            })
+        }
+        None => None,
+    };
     // Every check (ranges, geometry, placement, budget) before the folder is made or replaced.
     let (guard, sims) = match &args.resume {
         None => {
@@ -257,6 +343,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 k,
                 sim,
                 &bar,
+                trajectory.as_ref().filter(|_| k == 0),
             )
         })
         .collect();
@@ -441,6 +528,7 @@ fn run_replica(
     k: usize,
     sim: Option<Simulation>,
     bar: &ProgressBar,
+    trajectory: Option<&TrajectorySpec>,
 ) -> anyhow::Result<ReplicaOutcome> {
     std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
     let checkpoint = dir.join("checkpoint.json");
@@ -481,9 +569,19 @@ fn run_replica(
         // The first checkpoint right after the warm-up: a run stopped at any time later resumes.
         sim.save_checkpoint(&checkpoint)?;
     }
+    let mut frames = match trajectory {
+        Some(spec) => Some(TrajectoryWriter::open(spec, geometry)?),
+        None => None,
+    };
+    if let Some(f) = frames.as_mut().filter(|_| sim.records().is_empty()) {
+        f.record(&sim)?;
+    }
     let mut last_checkpoint = Instant::now();
     while sim.records().len() < description.settings.intervals {
         let record = sim.run_interval().clone();
+        if let Some(f) = frames.as_mut() {
+            f.record(&sim)?;
+        }
         writeln!(csv, "{}", record.csv_row()).map_err(csv_error)?;
         csv.flush().map_err(csv_error)?;
         bar.inc(1);

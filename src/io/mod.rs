@@ -5,3 +5,4 @@ pub mod checkpoint;
 pub mod config;
 pub mod csv_out;
 pub mod folder;
+pub mod xyz;

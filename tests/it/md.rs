@@ -451,3 +451,94 @@ fn adaptive_stop_and_results_shape() {
     assert!(s.samples == 6 && s.k.windows(2).all(|w| w[0] < w[1]));
     sim.engine().validate_state().unwrap();
 }
+
+/// `md --trajectory FILE --every 2`: extended-XYZ frames parsed back (count line, the Lattice/Properties header,
+/// intruders then disks with species, positions, velocities and radii), and the run's intervals unchanged by
+/// writing them.
+#[test]
+fn trajectory_frames_parse_back_and_leave_the_run_unchanged() {
+    let dir = temp_dir("trajectory");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("run.xyz");
+    let common = [
+        "md",
+        "--phi",
+        "0.3",
+        "--tau",
+        "10",
+        "--warmup",
+        "20",
+        "--samples",
+        "1",
+        "--intervals",
+        "4",
+    ];
+    let mut with: Vec<&str> = common.to_vec();
+    let out_with = dir.join("with");
+    let out_without = dir.join("without");
+    with.extend([
+        "--out",
+        out_with.to_str().unwrap(),
+        "--trajectory",
+        file.to_str().unwrap(),
+        "--every",
+        "2",
+    ]);
+    let o = run_cli(&with);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut without: Vec<&str> = common.to_vec();
+    without.extend(["--out", out_without.to_str().unwrap()]);
+    assert!(run_cli(&without).status.success());
+    assert_eq!(
+        std::fs::read_to_string(out_with.join("intervals.csv")).unwrap(),
+        std::fs::read_to_string(out_without.join("intervals.csv")).unwrap()
+    );
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut lines = text.lines();
+    let mut intervals = Vec::new();
+    while let Some(count) = lines.next() {
+        let n: usize = count.parse().unwrap();
+        let header = lines.next().unwrap();
+        assert!(
+            header.starts_with("Lattice=\"200 0 0 0 200 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 pbc=\"T T F\" Time="),
+            "{header}"
+        );
+        intervals.push(header.rsplit("Interval=").next().unwrap().to_string());
+        let mut energy = 0.0;
+        let mut disks = 0usize;
+        let mut intruders = Vec::new();
+        for _ in 0..n {
+            let cells: Vec<&str> = lines.next().unwrap().split(' ').collect();
+            assert_eq!(cells.len(), 8, "{cells:?}");
+            let v: Vec<f64> = cells[1..].iter().map(|c| c.parse().unwrap()).collect();
+            assert!(v.iter().all(|x| x.is_finite()));
+            assert_eq!(v[2], 0.0);
+            match cells[0] {
+                "intruder" => intruders.push((v[0], v[1], v[6])),
+                "disk" => {
+                    assert!(disks > 0 || intruders.len() == 2, "intruders come first");
+                    assert!((0.0..200.0).contains(&v[0]) && (0.0..200.0).contains(&v[1]));
+                    assert_eq!(v[6], 1.0);
+                    energy += 0.5 * (v[3] * v[3] + v[4] * v[4]);
+                    disks += 1;
+                }
+                other => panic!("species {other}"),
+            }
+        }
+        assert_eq!(intruders, [(85.0, 100.0, 10.0), (115.0, 100.0, 10.0)]);
+        // The kinetic temperature sum m v^2 / (2N) of a driven run near T_0 (T_s/T_0 about 1.1 at this density).
+        let temperature = energy / disks as f64;
+        assert!((0.7..1.6).contains(&temperature), "{temperature}");
+    }
+    assert_eq!(intervals, ["0", "2", "4"]);
+    let o = run_cli(&[
+        "md",
+        "--every",
+        "2",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--trajectory"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
