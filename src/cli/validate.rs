@@ -384,6 +384,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(spec) = &args.shard {
         return shard(&args, spec);
     }
+    if let Some(dir) = &args.resume {
+        let sharded = crate::io::folder::read_marker(dir)?
+            .is_some_and(|m| m.command == crate::validation::shard::SHARDED_COMMAND);
+        if sharded {
+            return Err(Error::invalid(
+                "--resume",
+                format!(
+                    "{} is a sharded run folder: continue shard K of N with `validate --resume {} --shard K/N`, \
+                     merge the finished shards with `validate --merge {}`",
+                    dir.display(),
+                    dir.display(),
+                    dir.display()
+                ),
+            )
+            .into());
+        }
+    }
     let (plan, mode, guard, references, command) = match &args.resume {
         Some(dir) => {
             let (plan, mode) = saved_plan(dir)?;

@@ -167,8 +167,15 @@ fn merged_shards_equal_the_single_process_run_bitwise() {
     let o = run_cli(&["validate", "--plan", p, "--out", s, "--shard", "2/3"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
-    // The finished shard continued: nothing to do.
+    // The finished shard continued: nothing to do. Without --shard, a resume says how to continue.
     ok(&run_cli(&["validate", "--resume", s, "--shard", "2/3"]));
+    let o = run_cli(&["validate", "--resume", s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--shard K/N") && stderr(&o).contains("--merge"),
+        "{}",
+        stderr(&o)
+    );
     let _ = std::fs::remove_dir_all(base);
 }
 
