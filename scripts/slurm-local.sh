@@ -140,6 +140,12 @@ stop_one() {
         pid=$(cat "$pidfile")
         if kill -0 "$pid" 2>/dev/null; then
             kill "$pid"
+            # Wait (up to 15 s) until it has shut down, so that a start right after finds no daemon.
+            local i
+            for i in $(seq 1 30); do
+                kill -0 "$pid" 2>/dev/null || break
+                sleep 0.5
+            done
             log "stopped $name (pid $pid)"
         fi
         rm -f "$pidfile"
