@@ -15,6 +15,7 @@
 //!   (docs/theory.md 6.3), so the theory value in `T_0/r` is multiplied by `T_s/T_0`.
 
 pub mod elastic;
+pub mod estimate;
 pub mod estimators;
 pub mod from_structure;
 pub mod geometry;
@@ -22,6 +23,8 @@ pub mod plan;
 pub mod recorded;
 pub mod report;
 pub mod run;
+pub mod shard;
+pub mod slurm;
 
 pub use plan::{Mode, ReferencePair, ValidationPlan};
 pub use run::{run_plan, PointOutcome, RunFolder, StopCause, ValidationOutcome};
