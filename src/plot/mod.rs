@@ -23,9 +23,9 @@ pub fn register_fonts() {
 
 /// Opens a subscript in a typeset label (a zero-width joiner, which no label contains otherwise); the SVG
 /// writer turns it into a lowered, smaller `<tspan>` ([`rich_svg`]).
-pub(crate) const SUB_OPEN: char = '\u{200D}';
+pub const SUB_OPEN: char = '\u{200D}';
 /// Closes a subscript opened by [`SUB_OPEN`] (a zero-width non-joiner).
-pub(crate) const SUB_CLOSE: char = '\u{200C}';
+pub const SUB_CLOSE: char = '\u{200C}';
 
 /// The figure style's typesetting of a label: Greek letter names become letters (`phi` -> φ, `alpha` -> α,
 /// `sigma`, `theta`, `omega`, `lambda`, `pi`), `_x` makes a subscript (`F_AB`, `T_0`, `S_nT`, `F_A,BC`,

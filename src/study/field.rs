@@ -643,7 +643,7 @@ fn disks(resolved: &Resolved, field: &TestIntruderField) -> Vec<Disk> {
 }
 
 /// The trajectories and the outline of the attractive subdomains.
-fn overlay_lines(map: &FieldMap) -> Vec<Overlay> {
+pub fn overlay_lines(map: &FieldMap) -> Vec<Overlay> {
     let mut lines = Vec::new();
     let mut first = true;
     for t in map.trajectories.iter().filter(|t| t.path.points.len() > 1) {
@@ -670,7 +670,7 @@ fn overlay_lines(map: &FieldMap) -> Vec<Overlay> {
 }
 
 /// The equilibria (a marker per kind, the first of each kind labelled) and the table points.
-fn marked_points(map: &FieldMap, table: &[PointForce]) -> Vec<MarkedPoint> {
+pub fn marked_points(map: &FieldMap, table: &[PointForce]) -> Vec<MarkedPoint> {
     let mut points = Vec::new();
     let mut labelled = Vec::new();
     for e in &map.equilibria {

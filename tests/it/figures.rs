@@ -159,3 +159,56 @@ fn structure_figure_legend_lists_theory_and_md_and_every_md_point_has_an_error_b
         }
     }
 }
+
+#[test]
+fn field_legend_lists_the_lines_drawn_and_each_equilibrium_kind_is_named_once() {
+    use grancasimir::plot::heatmap::legend_entries;
+    use grancasimir::study::field::{execute, marked_points, overlay_lines, FieldSettings};
+    use grancasimir::study::model::ModelOverrides;
+    use grancasimir::study::parse::GridSize;
+    // The square of Fig. 5 at phi = 0.54 (the default configuration), on a coarse grid.
+    let settings = FieldSettings {
+        model: ModelOverrides {
+            phi: Some(0.54),
+            ..ModelOverrides::default()
+        },
+        grid: Some(GridSize { nx: 30, ny: 30 }),
+        ..FieldSettings::default()
+    };
+    let out = execute(&settings).unwrap();
+    let lines = overlay_lines(&out.map);
+    let entries = legend_entries(&lines);
+    // One entry for the trajectories (solid, as drawn), one for the attractive boundary if there is one; no
+    // entry for a line that draws nothing, none twice.
+    assert!(
+        entries
+            .iter()
+            .any(|e| e.0 == "trajectories (overdamped)" && !e.1),
+        "{entries:?}"
+    );
+    for (label, dashed) in &entries {
+        let drawn: Vec<_> = lines.iter().filter(|l| &l.label == label).collect();
+        assert_eq!(drawn.len(), 1, "{label}");
+        assert_eq!(drawn[0].dashed, *dashed, "{label}");
+        assert!(
+            drawn[0].points.iter().filter(|p| p.0.is_finite()).count() >= 2,
+            "{label}"
+        );
+    }
+    // The equilibria are labelled by example: the first of each kind carries its name, the others none.
+    let points = marked_points(&out.map, &out.table);
+    let kinds: std::collections::BTreeSet<String> = out
+        .map
+        .equilibria
+        .iter()
+        .map(|e| e.kind.to_string())
+        .collect();
+    assert!(!kinds.is_empty());
+    for kind in &kinds {
+        let named = points
+            .iter()
+            .filter(|p| p.text == format!(" {kind} equilibrium"))
+            .count();
+        assert_eq!(named, 1, "{kind}");
+    }
+}
