@@ -22,7 +22,7 @@ pub fn register_fonts() {
 }
 
 /// Opens a subscript in a typeset label (a zero-width joiner, which no label contains otherwise); the SVG
-/// writer turns it into a lowered, smaller `<tspan>` ([`rich_svg`]).
+/// writer turns it into a lowered, smaller `<tspan>`.
 pub const SUB_OPEN: char = '\u{200D}';
 /// Closes a subscript opened by [`SUB_OPEN`] (a zero-width non-joiner).
 pub const SUB_CLOSE: char = '\u{200C}';
