@@ -2,7 +2,9 @@
 //! (docs/theory.md sections 6.3 and 6.5; [`crate::study::force`]).
 
 use crate::cli::flags::ModelFlags;
-use crate::study::force::{compute, pair_line, write};
+use crate::study::force::{compute, compute_from_structure, pair_line, write};
+use crate::study::model::Resolved;
+use std::path::Path;
 use std::path::PathBuf;
 
 /// Arguments of `grancasimir force`.
@@ -17,12 +19,20 @@ pub struct Args {
     /// Write the forces as CSV to this file (columns intruder,x,y,radius,f_x,f_y,f_abs,angle_deg).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Put the structure factors S_nn, S_nT measured by this `md` run folder (its summary.json; same phi and
+    /// alpha) into g(k) in place of the theory's, and print the forces with their errors from the MD errors
+    /// (docs/md-engine.md, "Forces from measured structure factors").
+    #[arg(long, value_name = "MD_RUN_DIR", conflicts_with = "out")]
+    pub structure: Option<PathBuf>,
 }
 
 /// Run `grancasimir force`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let resolved = args.flags.overrides().resolve(&args.config)?;
     crate::cli::print_warnings(&resolved.warnings);
+    if let Some(run) = &args.structure {
+        return print_from_structure(&resolved, &args.config, run);
+    }
     let report = compute(&resolved)?;
     for line in &resolved.header_lines(&args.config)[1..] {
         println!("{line}");
@@ -50,6 +60,34 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
         write(out, &args.config, &resolved, &report)?;
         println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// `force --structure RUN`: the forces from the run's measured structure factors, with errors.
+fn print_from_structure(resolved: &Resolved, config: &Path, run: &Path) -> anyhow::Result<()> {
+    let out = compute_from_structure(resolved, run)?;
+    for line in &resolved.header_lines(config)[1..] {
+        println!("{line}");
+    }
+    println!("structure factors: {}", out.source);
+    println!(
+        "{:>8} {:>10} {:>10} {:>8} {:>14} {:>12} {:>14} {:>12}",
+        "intruder", "x", "y", "radius", "f_x", "+-", "f_y", "+-"
+    );
+    for (i, f) in out.report.forces.iter().enumerate() {
+        let e = out.errors.as_ref().map_or([f64::NAN; 2], |e| e[i]);
+        println!(
+            "{:>8} {:>10.4} {:>10.4} {:>8.4} {:>+14.7} {:>12.7} {:>+14.7} {:>12.7}",
+            f.name, f.center[0], f.center[1], f.radius, f.force[0], e[0], f.force[1], e[1]
+        );
+    }
+    if let Some(pair) = out.report.pair {
+        println!(
+            "{} +- {:.7} (from the MD errors)",
+            pair_line(pair),
+            out.pair_error.unwrap_or(f64::NAN)
+        );
     }
     Ok(())
 }

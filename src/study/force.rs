@@ -100,3 +100,92 @@ pub fn write(
         .collect();
     write_csv(out, &header, &FORCE_COLUMNS, &rows)
 }
+
+/// The forces with the MD's measured structure factors in the integrand ([`crate::validation::from_structure`]).
+#[derive(Debug, Clone)]
+pub struct StructureForces {
+    /// The forces (T_0/r at the configuration's T_0) and the pair force.
+    pub report: ForceReport,
+    /// Standard errors of `(F_x, F_y)` per intruder from the MD errors (`None`: the run recorded none).
+    pub errors: Option<Vec<[f64; 2]>>,
+    /// Standard error of the pair force.
+    pub pair_error: Option<f64>,
+    /// What the structure factors are: the run folder, its phi, alpha, samples and T_s/T_0.
+    pub source: String,
+}
+
+/// The forces on the resolved configuration with `S_nn`, `S_nT` measured by the `md` run in `run` (its
+/// `summary.json`), which must be at the configuration's `phi` and `alpha`.
+///
+/// # Errors
+/// A folder without a readable summary or structure factors, a run at another state point, or a failed force
+/// computation.
+pub fn compute_from_structure(resolved: &Resolved, run: &Path) -> anyhow::Result<StructureForces> {
+    use crate::validation::from_structure::{
+        forces_from_structure, pair_force_from_structure, structure_of_run,
+    };
+    let (structure, alpha) = structure_of_run(run)?;
+    let (phi, own_alpha) = (
+        resolved.point.packing_fraction(),
+        resolved.point.restitution(),
+    );
+    if (structure.phi - phi).abs() > 1e-9 || (alpha - own_alpha).abs() > 1e-9 {
+        return Err(crate::Error::invalid(
+            "--structure",
+            format!(
+                "{}: the run is at phi = {}, alpha = {}, the configuration at phi = {phi}, alpha = {own_alpha}; \
+                 give --phi/--alpha of the run or another run",
+                run.display(),
+                structure.phi,
+                alpha
+            ),
+        )
+        .into());
+    }
+    // The structure-factor forces are computed at T_0 = 1; forces are proportional to T_0.
+    let scale = resolved.point.mean_field_temperature();
+    let (forces, errors) = forces_from_structure(
+        &structure,
+        &resolved.configuration,
+        alpha,
+        &resolved.options,
+    )?;
+    let report = ForceReport {
+        forces: resolved
+            .configuration
+            .intruders()
+            .iter()
+            .zip(&forces)
+            .map(|(k, f)| IntruderForce {
+                name: k.name.clone(),
+                center: k.center,
+                radius: k.radius,
+                force: [f[0] * scale, f[1] * scale],
+            })
+            .collect(),
+        pair: None,
+    };
+    let (pair, pair_error) = if forces.len() == 2 {
+        let (p, e) = pair_force_from_structure(
+            &structure,
+            &resolved.configuration,
+            alpha,
+            &resolved.options,
+        )?;
+        (Some(p * scale), e.map(|e| e * scale))
+    } else {
+        (None, None)
+    };
+    Ok(StructureForces {
+        report: ForceReport { pair, ..report },
+        errors: errors.map(|e| e.iter().map(|v| [v[0] * scale, v[1] * scale]).collect()),
+        pair_error,
+        source: format!(
+            "S_nn, S_nT measured by the md run {} (phi = {}, alpha = {alpha}, T_s/T_0 = {:.4}), in g(k) for \
+             k r <= 0.25, the theory's from 0.35 (docs/md-engine.md, \"Forces from measured structure factors\")",
+            run.display(),
+            structure.phi,
+            structure.temperature_ratio
+        ),
+    })
+}

@@ -753,3 +753,84 @@ fn surface_quadrature_is_converged() {
         pair_force(&default, &reference()).unwrap() / pair_force(&fine, &reference()).unwrap();
     assert!((ratio - 1.0).abs() < SURFACE_QUADRATURE, "{ratio}");
 }
+
+/// `force --structure RUN` puts an md run's measured S_nn, S_nT into g(k): a short intruder-free run at
+/// phi = 0.24 gives a repulsion of the theory's size with an error, and a run at another phi is refused.
+#[test]
+fn force_with_measured_structure_factors_gives_the_pair_force_with_an_error() {
+    let dir = std::env::temp_dir().join(format!(
+        "grancasimir-force-structure-{}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("bulk.toml");
+    std::fs::write(
+        &config,
+        "phi = 0.24\nalpha = 0.8\nbox_side = 80.0\n[md]\nintervals = 20\ntau = 20\nwarmup = 30\nmax_mode = 4\n",
+    )
+    .unwrap();
+    let run = dir.join("run");
+    let md = run_cli(&[
+        "md",
+        config.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(
+        md.status.success(),
+        "{}",
+        String::from_utf8_lossy(&md.stderr)
+    );
+    let force = run_cli(&[
+        "force",
+        "data/configs/reference.toml",
+        "--phi",
+        "0.24",
+        "--structure",
+        run.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&force.stdout);
+    assert!(
+        force.status.success(),
+        "{}",
+        String::from_utf8_lossy(&force.stderr)
+    );
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("pair force"))
+        .unwrap();
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let value: f64 = words[4].parse().unwrap();
+    let error: f64 = words[words.iter().position(|w| *w == "+-").unwrap() + 1]
+        .parse()
+        .unwrap();
+    // The theory gives +0.0063 T_0/r; the MD's S(k) raise it (data/validation/structure/NOTES.md).
+    assert!(value > 0.003 && value < 0.03, "{line}");
+    assert!(error > 0.0 && error < value, "{line}");
+    assert!(stdout.contains("measured by the md run"), "{stdout}");
+    // The reference file's phi = 0.66 is not the run's.
+    let refused = run_cli(&[
+        "force",
+        "data/configs/reference.toml",
+        "--structure",
+        run.to_str().unwrap(),
+    ]);
+    assert!(!refused.status.success());
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("--structure") && stderr.contains("phi = 0.24"),
+        "{stderr}"
+    );
+    // A folder that is no md run.
+    let empty = run_cli(&[
+        "force",
+        "data/configs/reference.toml",
+        "--phi",
+        "0.24",
+        "--structure",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!empty.status.success());
+    assert!(String::from_utf8_lossy(&empty.stderr).contains("summary.json"));
+    let _ = std::fs::remove_dir_all(dir);
+}
