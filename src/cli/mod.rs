@@ -25,7 +25,12 @@ pub use crate::study::error_chain;
 /// temperature T_0; forces in T_0/r. Cartesian force components act on the intruder along +x/+y; the pair force
 /// F_AB follows SSW12 (F_AB > 0 is repulsion).
 #[derive(Debug, Parser)]
-#[command(name = "grancasimir", version, about, long_about = None)]
+#[command(
+    name = "grancasimir",
+    version = concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("GRANCASIMIR_COMMIT"), ")"),
+    about,
+    long_about = None
+)]
 pub struct Cli {
     /// The command to run.
     #[command(subcommand)]
@@ -55,6 +60,17 @@ pub enum Command {
     Bench(bench::Args),
     /// Theory against simulation, side by side.
     Validate(validate::Args),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to standard output.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Write the manual pages (grancasimir.1 and one per command, roff) into a folder.
+    Man {
+        /// The folder (created).
+        #[arg(long, default_value = "target/man")]
+        out: std::path::PathBuf,
+    },
 }
 
 /// Run the parsed command.
@@ -70,6 +86,18 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Md(a) => md::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::Completions { shell } => {
+            let mut command = <Cli as clap::CommandFactory>::command();
+            clap_complete::generate(shell, &mut command, "grancasimir", &mut std::io::stdout());
+            Ok(())
+        }
+        Command::Man { out } => {
+            let command = <Cli as clap::CommandFactory>::command();
+            std::fs::create_dir_all(&out).map_err(|e| crate::Error::io(&out, e))?;
+            clap_mangen::generate_to(command, &out).map_err(|e| crate::Error::io(&out, e))?;
+            println!("wrote the manual pages into {}", out.display());
+            Ok(())
+        }
     }
 }
 

@@ -634,3 +634,33 @@ fn safety_cases_cite_existing_tests() {
     assert!(!test_exists("safety::no_such_test"));
     assert!(test_exists("io::atomic::tests::temporaries_are_unique"));
 }
+
+/// `grancasimir completions SHELL` prints a completion script naming every command, `grancasimir man` writes a
+/// page per command, and `--version` names the commit.
+#[test]
+fn completions_man_pages_and_version() {
+    let bash = crate::common::run_cli(&["completions", "bash"]);
+    assert!(bash.status.success());
+    let script = String::from_utf8_lossy(&bash.stdout);
+    for command in ["reproduce", "validate", "field", "md"] {
+        assert!(script.contains(command), "{command}");
+    }
+    let dir = std::env::temp_dir().join(format!("grancasimir-man-{}", std::process::id()));
+    let man = crate::common::run_cli(&["man", "--out", dir.to_str().unwrap()]);
+    assert!(
+        man.status.success(),
+        "{}",
+        String::from_utf8_lossy(&man.stderr)
+    );
+    for page in [
+        "grancasimir.1",
+        "grancasimir-force.1",
+        "grancasimir-validate.1",
+    ] {
+        let text = std::fs::read_to_string(dir.join(page)).unwrap();
+        assert!(text.contains(".TH"), "{page}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    let version = crate::common::run_cli(&["--version"]);
+    assert!(String::from_utf8_lossy(&version.stdout).contains("(commit "));
+}
