@@ -16,14 +16,42 @@ fn main() -> std::process::ExitCode {
                 "error: {}",
                 grancasimir::cli::error_chain(&e)
             );
-            std::process::ExitCode::from(2)
+            std::process::ExitCode::from(exit_code(&e))
         }
+    }
+}
+
+/// The exit status of a failed command: 2 when the command or its inputs must change (a value out of range, a
+/// malformed configuration, a geometry that does not fit, an output folder that may not be used), 1 when valid
+/// work failed while running (a file that cannot be read or written, a numerical failure, a figure that cannot be
+/// drawn, a damaged checkpoint or data file).
+fn exit_code(e: &anyhow::Error) -> u8 {
+    use grancasimir::Error;
+    match e.chain().find_map(|c| c.downcast_ref::<Error>()) {
+        Some(
+            Error::OutOfRange { .. }
+            | Error::InvalidParameter { .. }
+            | Error::Config { .. }
+            | Error::Geometry(_)
+            | Error::OutputExists { .. }
+            | Error::ForeignFolder { .. }
+            | Error::Locked { .. },
+        ) => 2,
+        Some(_) => 1,
+        // Errors of the command line itself (clap exits 2 on its own) and plain messages of the commands.
+        None if e
+            .chain()
+            .any(|c| c.downcast_ref::<std::io::Error>().is_some()) =>
+        {
+            1
+        }
+        None => 2,
     }
 }
 
 /// A reader that closed the pipe (`grancasimir force ... | head -1`) ends the program quietly with status 0,
 /// as other Unix tools do; another failure to print (a full disk behind `> /dev/full`) is an error that names
-/// the stream, with status 2, instead of the standard library's panic (`println!` panics when it cannot write).
+/// the stream, with status 1 (a runtime failure), instead of the standard library's panic (`println!` panics when it cannot write).
 fn quiet_on_closed_streams() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -45,7 +73,7 @@ fn quiet_on_closed_streams() {
             Some(name) => {
                 let reason = message.split_once(": ").map_or(message, |(_, r)| r);
                 let _ = writeln!(std::io::stderr(), "error: cannot write to {name}: {reason}");
-                std::process::exit(2)
+                std::process::exit(1)
             }
             None => default(info),
         }

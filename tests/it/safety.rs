@@ -328,7 +328,7 @@ fn closed_and_full_standard_output_do_not_panic() {
             .stdout(full)
             .output()
             .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
         assert!(
             stderr(&o).contains("standard output") || stderr(&o).contains("<stdout>"),
             "{}",

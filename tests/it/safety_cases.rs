@@ -431,7 +431,7 @@ fn a_full_disk_names_the_file_and_leaves_no_temporary() {
     };
     let limited = base.join("limited");
     let o = under_limit("", &limited);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let too_large =
         |dir: &Path| format!("{}: File too large", dir.join("checkpoint.json").display());
     assert!(stderr(&o).contains(&too_large(&limited)), "{}", stderr(&o));
@@ -451,7 +451,7 @@ fn a_full_disk_names_the_file_and_leaves_no_temporary() {
     let before = rows(&good);
     assert_eq!(before.len(), 2001);
     let o = under_limit("--force", &good);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let sibling = base.join(
         std::fs::read_dir(&base)
             .unwrap()
@@ -528,7 +528,7 @@ fn a_full_disk_names_the_file_and_leaves_no_temporary() {
     assert!(o.status.success(), "{}", stderr(&o));
     let read = |name: &str| std::fs::read_to_string(report.join(name)).unwrap();
     for (case, file) in [("checkpoint", "checkpoint.json"), ("csv", "intervals.csv")] {
-        assert_eq!(read(&format!("code-{case}")).trim(), "2", "{case}");
+        assert_eq!(read(&format!("code-{case}")).trim(), "1", "{case}");
         let e = read(&format!("err-{case}"));
         assert!(
             e.contains(&format!("run/{file}: No space left on device")),
@@ -545,7 +545,7 @@ fn a_full_disk_names_the_file_and_leaves_no_temporary() {
     assert!(read("ls-resume").contains("summary.json"));
     assert_eq!(read("rows-resume").trim(), "2001");
     // --force on a disk with no room left: refused naming the file; the old run stays, nothing else is left.
-    assert_eq!(read("code-force").trim(), "2", "{}", read("err-force"));
+    assert_eq!(read("code-force").trim(), "1", "{}", read("err-force"));
     assert!(
         read("err-force").contains("No space left on device"),
         "{}",
@@ -614,7 +614,7 @@ fn a_partial_outcome_with_wall_seconds_outside_a_year_is_refused() {
 }
 
 /// Every printing command, with its standard output closed (a reader gone: exit 0, quietly) and full
-/// (`/dev/full`: exit 2 naming the stream); the issue found a panic in all of them but `structure`.
+/// (`/dev/full`: exit 1 naming the stream); the issue found a panic in all of them but `structure`.
 #[test]
 fn every_printing_command_survives_a_closed_or_full_standard_output() {
     let bin = env!("CARGO_BIN_EXE_grancasimir");
@@ -654,7 +654,7 @@ fn every_printing_command_survives_a_closed_or_full_standard_output() {
                 .stdout(full)
                 .output()
                 .unwrap();
-            assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+            assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
             let e = stderr(&o);
             assert!(
                 e.contains("cannot write to standard output")
