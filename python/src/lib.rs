@@ -1563,6 +1563,8 @@ impl PySimulation {
             checkpoint_minutes,
             resume: None,
             replicas: None,
+            trajectory: None,
+            every: None,
         };
         let config = config.map(|c| c.get().clone_parts());
         py.detach(|| {
