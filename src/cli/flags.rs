@@ -128,7 +128,15 @@ impl FluidFlags {
     }
 }
 
-/// A progress bar on standard error when it is a terminal, nothing otherwise.
+/// Set by `--quiet`: no progress bars.
+pub static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether progress bars may be drawn: standard error is a terminal and `--quiet` was not given.
+pub fn progress_shown() -> bool {
+    std::io::stderr().is_terminal() && !QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// A progress bar on standard error when it is a terminal (and `--quiet` was not given), nothing otherwise.
 #[derive(Debug)]
 pub struct TerminalProgress {
     bar: Mutex<Option<ProgressBar>>,
@@ -140,7 +148,7 @@ impl TerminalProgress {
     pub fn new() -> Self {
         TerminalProgress {
             bar: Mutex::new(None),
-            shown: std::io::stderr().is_terminal(),
+            shown: progress_shown(),
         }
     }
 

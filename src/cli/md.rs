@@ -326,6 +326,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let out = guard.dir().to_path_buf();
     let total = (description.settings.intervals * replicas) as u64;
     let bar = ProgressBar::new(total);
+    if !crate::cli::flags::progress_shown() {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
     if let Ok(style) =
         ProgressStyle::with_template("{bar:40} {pos}/{len} intervals, {elapsed} elapsed, ETA {eta}")
     {

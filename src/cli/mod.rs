@@ -32,6 +32,9 @@ pub use crate::study::error_chain;
     long_about = None
 )]
 pub struct Cli {
+    /// No progress bars (results on standard output, warnings and errors on standard error stay).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
     /// The command to run.
     #[command(subcommand)]
     pub command: Command,
@@ -75,6 +78,9 @@ pub enum Command {
 
 /// Run the parsed command.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    if cli.quiet {
+        flags::QUIET.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
     match cli.command {
         Command::State(a) => state::run(a),
         Command::Structure(a) => structure::run(a),
@@ -105,5 +111,15 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 pub fn print_warnings(warnings: &[String]) {
     for w in warnings {
         eprintln!("warning: {w}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// clap's own consistency checks of every command and flag (duplicate names, a global `-q` that a command
+    /// also defines, ...), which release builds do not run at start-up.
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        <super::Cli as clap::CommandFactory>::command().debug_assert();
     }
 }

@@ -4,7 +4,6 @@ use crate::error::Error;
 use crate::validation::report::{build_report, write_report, Provenance};
 use crate::validation::run::estimate_full_seconds;
 use crate::validation::{run_plan, Mode, ReferencePair, RunFolder, ValidationPlan};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Arguments of `grancasimir validate`.
@@ -447,7 +446,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             );
         }
     }
-    let bar = if std::io::stderr().is_terminal() {
+    let bar = if crate::cli::flags::progress_shown() {
         let bar = indicatif::ProgressBar::new(1000);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
