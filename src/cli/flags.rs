@@ -128,6 +128,40 @@ impl FluidFlags {
     }
 }
 
+/// How a command prints its result.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum OutputFormat {
+    /// A table for reading (default).
+    #[default]
+    Text,
+    /// CSV on standard output (`#` provenance lines, then one header and the rows).
+    Csv,
+    /// JSON on standard output.
+    Json,
+}
+
+/// The flat `(name, value)` pairs of a JSON object of numbers (nested objects joined with `.`), for the
+/// long-format CSV of `--format csv`.
+pub fn flatten_numbers(prefix: &str, value: &serde_json::Value, out: &mut Vec<(String, f64)>) {
+    match value {
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                let name = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten_numbers(&name, v, out);
+            }
+        }
+        serde_json::Value::Number(n) => {
+            out.push((prefix.to_string(), n.as_f64().unwrap_or(f64::NAN)))
+        }
+        serde_json::Value::Null => out.push((prefix.to_string(), f64::NAN)),
+        _ => {}
+    }
+}
+
 /// Set by `--quiet`: no progress bars.
 pub static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 

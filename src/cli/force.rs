@@ -1,7 +1,7 @@
 //! The `force` command: the fluctuation-induced force on every intruder of a configuration file
 //! (docs/theory.md sections 6.3 and 6.5; [`crate::study::force`]).
 
-use crate::cli::flags::ModelFlags;
+use crate::cli::flags::{ModelFlags, OutputFormat};
 use crate::study::force::{compute, compute_from_structure, pair_line, write};
 use crate::study::model::Resolved;
 use std::path::Path;
@@ -24,6 +24,9 @@ pub struct Args {
     /// (docs/md-engine.md, "Forces from measured structure factors").
     #[arg(long, value_name = "MD_RUN_DIR", conflicts_with = "out")]
     pub structure: Option<PathBuf>,
+    /// Output on standard output: a table (`text`), the CSV of --out (`csv`) or JSON (`json`).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text, conflicts_with = "structure")]
+    pub format: OutputFormat,
 }
 
 /// Run `grancasimir force`.
@@ -34,6 +37,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return print_from_structure(&resolved, &args.config, run);
     }
     let report = compute(&resolved)?;
+    match args.format {
+        OutputFormat::Text => {}
+        OutputFormat::Csv => return Ok(write(None, &args.config, &resolved, &report)?),
+        OutputFormat::Json => {
+            let json = serde_json::json!({
+                "conventions": crate::study::model::CONVENTIONS,
+                "units": "lengths in r, forces in T_0/r",
+                "forces": report.forces,
+                "pair_force": report.pair,
+            });
+            println!("{}", serde_json::to_string_pretty(&json)?);
+            return Ok(());
+        }
+    }
     for line in &resolved.header_lines(&args.config)[1..] {
         println!("{line}");
     }
@@ -58,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", pair_line(pair));
     }
     if let Some(out) = &args.out {
-        write(out, &args.config, &resolved, &report)?;
+        write(Some(out), &args.config, &resolved, &report)?;
         println!("wrote {}", out.display());
     }
     Ok(())

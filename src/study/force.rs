@@ -70,12 +70,13 @@ pub fn pair_line(pair: f64) -> String {
     )
 }
 
-/// Write the forces of `report` as CSV to `out`, with the header lines of `resolved` (read from `config`).
+/// Write the forces of `report` as CSV to `out` (standard output for `None`), with the header lines of
+/// `resolved` (read from `config`).
 ///
 /// # Errors
 /// The file cannot be written.
 pub fn write(
-    out: &Path,
+    out: Option<&Path>,
     config: &Path,
     resolved: &Resolved,
     report: &ForceReport,
@@ -98,7 +99,10 @@ pub fn write(
             ]
         })
         .collect();
-    write_csv(out, &header, &FORCE_COLUMNS, &rows)
+    match out {
+        Some(out) => write_csv(out, &header, &FORCE_COLUMNS, &rows),
+        None => crate::io::csv_out::write_text_table(None, &header, &FORCE_COLUMNS, &rows),
+    }
 }
 
 /// The forces with the MD's measured structure factors in the integrand ([`crate::validation::from_structure`]).

@@ -44,7 +44,7 @@ pub fn sonine_coefficient(restitution: f64) -> f64 {
 
 /// All k-independent quantities of one state point (docs/theory.md section 7.2 table, plus extras).
 /// Units are the reduced ones (r = m = 1, energies in the temperature unit).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StateTable {
     /// `phi` (dimensionless).
     pub packing_fraction: f64,

@@ -6,7 +6,7 @@ use crate::theory::options::TransportModel;
 use std::f64::consts::PI;
 
 /// Transport coefficients at one `(n, T)`. All scale as `sqrt(T)` (docs/theory.md section 3.2).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Transport {
     /// Shear viscosity `eta` (mass / time in 2D).
     pub shear_viscosity: f64,

@@ -834,3 +834,33 @@ fn force_with_measured_structure_factors_gives_the_pair_force_with_an_error() {
     assert!(String::from_utf8_lossy(&empty.stderr).contains("summary.json"));
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// `--format csv|json` on `state` and `force`: CSV that loads with one field count and numeric values, and JSON
+/// with the same numbers as the table.
+#[test]
+fn state_and_force_print_csv_and_json() {
+    let dir = std::env::temp_dir().join(format!("grancasimir-format-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let state = run_cli(&["state", "--phi", "0.66", "--format", "csv"]);
+    assert!(state.status.success());
+    let csv = dir.join("state.csv");
+    std::fs::write(&csv, &state.stdout).unwrap();
+    crate::csv_files::check_csv(&csv).unwrap();
+    let text = String::from_utf8_lossy(&state.stdout);
+    assert!(text.contains("\npacking_fraction,0.66\n"), "{text}");
+    assert!(text.contains("transport.shear_viscosity,"), "{text}");
+    let json = run_cli(&["state", "--phi", "0.66", "--format", "json"]);
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(value["packing_fraction"], 0.66);
+    let force = run_cli(&["force", "data/configs/reference.toml", "--format", "json"]);
+    assert!(force.status.success());
+    let value: serde_json::Value = serde_json::from_slice(&force.stdout).unwrap();
+    let pair = value["pair_force"].as_f64().unwrap();
+    assert!((pair + 0.0168).abs() < 1e-4, "{pair}");
+    assert_eq!(value["forces"].as_array().unwrap().len(), 2);
+    let force_csv = run_cli(&["force", "data/configs/reference.toml", "--format", "csv"]);
+    let path = dir.join("force.csv");
+    std::fs::write(&path, &force_csv.stdout).unwrap();
+    crate::csv_files::check_csv(&path).unwrap();
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -26,7 +26,7 @@ use crate::theory::GeometryRule;
 use rayon::prelude::*;
 
 /// The force on one intruder (Cartesian components along `+x` and `+y`, in T_0/r).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct IntruderForce {
     /// The intruder's name.
     pub name: String,
