@@ -19,7 +19,9 @@ use super::report::StructureComparison;
 use crate::error::Result;
 use crate::geometry::Configuration;
 use crate::state_point::StatePoint;
-use crate::theory::casimir::{pair_force, PressureTable, RadialIntegrand, TableSettings};
+use crate::theory::casimir::{
+    pair_force, ModelIntegrand, PressureTable, RadialIntegrand, TableSettings,
+};
 use crate::theory::{DrivenFluid, ModelOptions};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
@@ -64,14 +66,8 @@ impl MeasuredIntegrand<'_> {
 impl RadialIntegrand for MeasuredIntegrand<'_> {
     fn value(&self, k: f64) -> f64 {
         let r = self.fluid.state_point().disk_radius();
-        let theory = || {
-            self.fluid.integrand(k)
-                - if self.plateau != 0.0 {
-                    self.fluid.equilibrium_plateau()
-                } else {
-                    0.0
-                }
-        };
+        // The theory's own integrand, as its pressure table uses it (model level, plateau subtracted or not).
+        let theory = || ModelIntegrand::new(self.fluid).value(k);
         let kr = k * r;
         if kr >= THEORY_FROM {
             theory()

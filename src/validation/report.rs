@@ -347,6 +347,8 @@ pub fn compare_structure_factors(
     // Per bin: the summed squared errors of its shells (None once a shell has none).
     let mut bin_errors: Vec<[Option<f64>; 5]> = Vec::new();
     let mut current_bin = i64::MIN;
+    // The normalisations of [S_nn, S_nT, S_TT, S_par, S_perp] (their errors scale alike).
+    let scales = [1.0 / n, 1.0 / t, n / (t * t), 1.0 / t, 1.0 / t];
     for (i, &k) in s.k.iter().enumerate() {
         let b = (k.ln() / STRUCTURE_BIN_WIDTH).floor() as i64;
         let values = [
@@ -356,7 +358,6 @@ pub fn compare_structure_factors(
             s.longitudinal[i] / t,
             s.transverse[i] / t,
         ];
-        let scales = [1.0 / n, 1.0 / t, n / (t * t), 1.0 / t, 1.0 / t];
         if b != current_bin || bins.is_empty() {
             bins.push((0.0, [0.0; 5], 0));
             bin_errors.push([Some(0.0); 5]);
