@@ -245,6 +245,15 @@ fn utc_now() -> String {
 
 /// The plan of a new run from the arguments: the plan file (or the default plan) with the flags' overrides,
 /// checked (errors name the flag).
+/// Check every point's state and placement of `plan` before anything is written; an error names the plan
+/// file when the plan came from one.
+fn preflight(args: &Args, plan: &ValidationPlan) -> crate::Result<()> {
+    crate::validation::run::preflight(plan).map_err(|e| match &args.plan {
+        Some(p) => crate::io::config::in_file(e, p),
+        None => e,
+    })
+}
+
 fn plan_of(args: &Args) -> anyhow::Result<ValidationPlan> {
     let mut plan = match &args.plan {
         Some(p) => {
@@ -305,10 +314,7 @@ fn new_run(
     let plan = plan_of(args)?;
     let references = plan.reference_pairs()?;
     // Every point's state and placement checked before the folder is made or replaced.
-    crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
-        Some(p) => crate::io::config::in_file(e, p),
-        None => e,
-    })?;
+    preflight(args, &plan)?;
     let dir = args.out.clone().unwrap_or_else(|| {
         let stamp: String = utc_now()
             .chars()
@@ -514,10 +520,7 @@ fn shard(args: &Args, text: &str) -> anyhow::Result<()> {
                 .into());
             };
             let plan = plan_of(args)?;
-            crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
-                Some(p) => crate::io::config::in_file(e, p),
-                None => e,
-            })?;
+            preflight(args, &plan)?;
             spec.check_units(crate::validation::shard::units(&plan)?.len(), "--shard")?;
             let folder = ShardedFolder::new(out);
             folder.prepare(&plan)?;
@@ -625,10 +628,7 @@ fn slurm(args: &Args) -> anyhow::Result<()> {
         .into());
     };
     let plan = plan_of(args)?;
-    crate::validation::run::preflight(&plan).map_err(|e| match &args.plan {
-        Some(p) => crate::io::config::in_file(e, p),
-        None => e,
-    })?;
+    preflight(args, &plan)?;
     let replicas = units(&plan)?.len();
     let shards = args.shards.unwrap_or(replicas);
     if shards == 0 {

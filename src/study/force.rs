@@ -125,9 +125,7 @@ pub struct StructureForces {
 /// A folder without a readable summary or structure factors, a run at another state point, or a failed force
 /// computation.
 pub fn compute_from_structure(resolved: &Resolved, run: &Path) -> anyhow::Result<StructureForces> {
-    use crate::validation::from_structure::{
-        forces_from_structure, pair_force_from_structure, structure_of_run,
-    };
+    use crate::validation::from_structure::{forces_from_structure, structure_of_run};
     let (structure, alpha) = structure_of_run(run)?;
     let (phi, own_alpha) = (
         resolved.point.packing_fraction(),
@@ -148,7 +146,7 @@ pub fn compute_from_structure(resolved: &Resolved, run: &Path) -> anyhow::Result
     }
     // The structure-factor forces are computed at T_0 = 1; forces are proportional to T_0.
     let scale = resolved.point.mean_field_temperature();
-    let (forces, errors) = forces_from_structure(
+    let measured = forces_from_structure(
         &structure,
         &resolved.configuration,
         alpha,
@@ -159,7 +157,7 @@ pub fn compute_from_structure(resolved: &Resolved, run: &Path) -> anyhow::Result
             .configuration
             .intruders()
             .iter()
-            .zip(&forces)
+            .zip(&measured.forces)
             .map(|(k, f)| IntruderForce {
                 name: k.name.clone(),
                 center: k.center,
@@ -167,22 +165,14 @@ pub fn compute_from_structure(resolved: &Resolved, run: &Path) -> anyhow::Result
                 force: [f[0] * scale, f[1] * scale],
             })
             .collect(),
-        pair: None,
+        pair: measured.pair.map(|(p, _)| p * scale),
     };
-    let (pair, pair_error) = if forces.len() == 2 {
-        let (p, e) = pair_force_from_structure(
-            &structure,
-            &resolved.configuration,
-            alpha,
-            &resolved.options,
-        )?;
-        (Some(p * scale), e.map(|e| e * scale))
-    } else {
-        (None, None)
-    };
+    let pair_error = measured.pair.and_then(|(_, e)| e).map(|e| e * scale);
     Ok(StructureForces {
-        report: ForceReport { pair, ..report },
-        errors: errors.map(|e| e.iter().map(|v| [v[0] * scale, v[1] * scale]).collect()),
+        report,
+        errors: measured
+            .errors
+            .map(|e| e.iter().map(|v| [v[0] * scale, v[1] * scale]).collect()),
         pair_error,
         source: format!(
             "S_nn, S_nT measured by the md run {} (phi = {}, alpha = {alpha}, T_s/T_0 = {:.4}), in g(k) for \

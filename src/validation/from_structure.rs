@@ -129,12 +129,20 @@ pub fn pair_force_from_structure(
     Ok((value, draws.map(|d| spread(&d))))
 }
 
-/// Per intruder `(F_x, F_y)`, and per intruder the standard errors of both components (`None` without MD errors).
-pub type ForcesWithErrors = (Vec<[f64; 2]>, Option<Vec<[f64; 2]>>);
+/// Forces from measured structure factors, with their errors from the draws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredForces {
+    /// `(F_x, F_y)` on every intruder (T_0/r, at `T_0`).
+    pub forces: Vec<[f64; 2]>,
+    /// Their standard errors (`None`: the MD bins carry no errors).
+    pub errors: Option<Vec<[f64; 2]>>,
+    /// For two intruders, SSW12's pair force `F_AB` and its standard error.
+    pub pair: Option<(f64, Option<f64>)>,
+}
 
 /// The force `(F_x, F_y)` (T_0/r, at `T_0`) on every intruder of `configuration` from the MD structure factors
-/// of `structure`, with the standard errors of both components from [`ERROR_DRAWS`] draws (`None` without MD
-/// errors).
+/// of `structure`, and for a pair `F_AB`, with standard errors from [`ERROR_DRAWS`] draws (`None` without MD
+/// errors); each pressure table serves the forces and the pair force alike.
 ///
 /// # Errors
 /// As [`pair_force_from_structure`].
@@ -143,25 +151,43 @@ pub fn forces_from_structure(
     configuration: &Configuration,
     restitution: f64,
     options: &ModelOptions,
-) -> Result<ForcesWithErrors> {
-    let forces = |table: &PressureTable| -> Result<Vec<[f64; 2]>> {
-        Ok(table
+) -> Result<MeasuredForces> {
+    let two = configuration.intruders().len() == 2;
+    let measure = |table: &PressureTable| -> Result<(Vec<[f64; 2]>, Option<f64>)> {
+        let forces = table
             .forces(configuration)?
             .iter()
             .map(|f| f.force)
-            .collect())
+            .collect();
+        let pair = if two {
+            Some(pair_force(table, configuration)?)
+        } else {
+            None
+        };
+        Ok((forces, pair))
     };
-    let (value, draws) = with_draws(structure, restitution, options, configuration, &forces)?;
-    let errors = draws.map(|draws| {
-        (0..value.len())
+    let ((forces, pair), draws) =
+        with_draws(structure, restitution, options, configuration, &measure)?;
+    let errors = draws.as_ref().map(|draws| {
+        (0..forces.len())
             .map(|i| {
                 std::array::from_fn(|c| {
-                    spread(&draws.iter().map(|d| d[i][c]).collect::<Vec<f64>>())
+                    spread(&draws.iter().map(|d| d.0[i][c]).collect::<Vec<f64>>())
                 })
             })
             .collect()
     });
-    Ok((value, errors))
+    let pair = pair.map(|p| {
+        let error = draws
+            .as_ref()
+            .map(|draws| spread(&draws.iter().filter_map(|d| d.1).collect::<Vec<f64>>()));
+        (p, error)
+    });
+    Ok(MeasuredForces {
+        forces,
+        errors,
+        pair,
+    })
 }
 
 /// The standard deviation of `values`.
