@@ -37,6 +37,7 @@
 pub const BUILD_COMMIT: &str = env!("GRANCASIMIR_COMMIT");
 
 pub mod cli;
+pub mod config;
 pub mod error;
 pub mod geometry;
 pub mod io;

@@ -10,7 +10,7 @@
 //! 2D pressures in T_0/r^2, wavenumbers in 1/r, MD time in r sqrt(m/T_0).
 
 use grancasimir::cli::md as md_cli;
-use grancasimir::io::config::{ConfigFile, StateOverrides};
+use grancasimir::config::{ConfigFile, StateOverrides};
 use grancasimir::md::{IntervalRecord, KickSchedule, Simulation};
 use grancasimir::study::model::{ModelOverrides, ModelSwitches, Resolved};
 use grancasimir::study::parse::{self, Named};

@@ -14,8 +14,8 @@
 //!   Gaussian fits (all replicas pooled; written when there are intruders and at least two intervals).
 
 use crate::cli::print_warnings;
+use crate::config::{ConfigFile, StateOverrides};
 use crate::geometry::Configuration;
-use crate::io::config::{ConfigFile, StateOverrides};
 use crate::io::folder::RunFolderGuard;
 use crate::md::statistics::SeriesStatistics;
 use crate::md::{IntervalRecord, KickSchedule, MdSettings, Results, Simulation};
@@ -258,9 +258,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             })?;
             d.settings
                 .validate()
-                .map_err(|e| crate::io::config::in_file(e, &path))?;
+                .map_err(|e| crate::config::in_file(e, &path))?;
             if d.replicas == 0 {
-                return Err(crate::io::config::in_file(
+                return Err(crate::config::in_file(
                     crate::Error::out_of_range("replicas", 0.0, "replicas >= 1"),
                     &path,
                 )
@@ -271,7 +271,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => (describe(&args)?, true, None),
     };
     let in_run_file = |e: crate::Error| match &run_file {
-        Some(p) => crate::io::config::in_file(e, p),
+        Some(p) => crate::config::in_file(e, p),
         None => e,
     };
     let point = description.state_point().map_err(in_run_file)?;
@@ -414,7 +414,7 @@ fn box_side_in_file(e: crate::Error, config: Option<&Path>) -> crate::Error {
         (
             crate::Error::OutOfRange { name, .. } | crate::Error::InvalidParameter { name, .. },
             Some(path),
-        ) if name == "box_side" => crate::io::config::in_file(e, path),
+        ) if name == "box_side" => crate::config::in_file(e, path),
         _ => e,
     }
 }
@@ -472,7 +472,7 @@ pub fn describe_from(
     if let Some(path) = path {
         file.md
             .validate()
-            .map_err(|e| crate::io::config::in_file(e, path))?;
+            .map_err(|e| crate::config::in_file(e, path))?;
     }
     let mut settings = file.md.clone();
     if let Some(v) = args.intervals {
@@ -716,7 +716,7 @@ pub fn load_run_folder(dir: &Path, k: usize) -> anyhow::Result<(RunDescription, 
                 dir.display()
             )
         })?;
-    let in_run_file = |e: crate::Error| crate::io::config::in_file(e, &path);
+    let in_run_file = |e: crate::Error| crate::config::in_file(e, &path);
     description.settings.validate().map_err(in_run_file)?;
     if k >= description.replicas {
         return Err(crate::Error::out_of_range(

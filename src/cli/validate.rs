@@ -249,7 +249,7 @@ fn utc_now() -> String {
 /// file when the plan came from one.
 fn preflight(args: &Args, plan: &ValidationPlan) -> crate::Result<()> {
     crate::validation::run::preflight(plan).map_err(|e| match &args.plan {
-        Some(p) => crate::io::config::in_file(e, p),
+        Some(p) => crate::config::in_file(e, p),
         None => e,
     })
 }
@@ -258,8 +258,7 @@ fn plan_of(args: &Args) -> anyhow::Result<ValidationPlan> {
     let mut plan = match &args.plan {
         Some(p) => {
             let plan = ValidationPlan::load(p)?;
-            plan.validate()
-                .map_err(|e| crate::io::config::in_file(e, p))?;
+            plan.validate().map_err(|e| crate::config::in_file(e, p))?;
             plan
         }
         None => ValidationPlan::default(),
@@ -411,7 +410,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let (plan, mode) = saved_plan(dir)?;
             let plan_path = dir.join("plan.toml");
             plan.validate()
-                .map_err(|e| crate::io::config::in_file(e, &plan_path))?;
+                .map_err(|e| crate::config::in_file(e, &plan_path))?;
             let guard = crate::io::folder::RunFolderGuard::resume(
                 dir,
                 "validate",

@@ -2,7 +2,7 @@
 //! state-point overrides of a configuration file, and everything a force computation needs once they are
 //! resolved (docs/theory.md sections 6.3 and 6.5).
 
-use crate::io::config::{ConfigFile, StateOverrides};
+use crate::config::{ConfigFile, StateOverrides};
 use crate::theory::casimir::PressureTable;
 use crate::theory::{
     DrivenFluid, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,

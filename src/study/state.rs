@@ -1,7 +1,7 @@
 //! The homogeneous driven state of one state point (docs/theory.md section 7.2): the fluid settings shared with
 //! the structure study, and the state table as text.
 
-use crate::io::config::{ConfigFile, StateOverrides};
+use crate::config::{ConfigFile, StateOverrides};
 use crate::state_point::StatePoint;
 use crate::theory::{DrivenFluid, MeanFreePath, ModelOptions, TransportModel};
 use anyhow::Context;

@@ -2,8 +2,8 @@
 //! log grid of wavenumbers, for one or several packing fractions: one CSV table each (a file, or standard
 //! output) and an optional figure with one panel per packing fraction.
 
+use crate::config::ConfigFile;
 use crate::error::Error;
-use crate::io::config::ConfigFile;
 use crate::io::csv_out::write_table;
 use crate::math::grid::log_grid;
 use crate::plot::lines::{render, split_by_sign, LegendPosition, Panel, Scale, Series};
@@ -166,7 +166,7 @@ pub fn wavenumbers(settings: &StructureSettings, config: &ConfigFile) -> crate::
         }
     };
     let in_file = |e: Error| match (&config.source, from_file) {
-        (Some(path), true) => crate::io::config::in_file(e, path),
+        (Some(path), true) => crate::config::in_file(e, path),
         _ => e,
     };
     check_wavenumbers(&ks, name).map_err(in_file)?;

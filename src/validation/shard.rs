@@ -317,7 +317,7 @@ impl ShardedFolder {
         }
         let plan = ValidationPlan::load(&plan_path)?;
         plan.validate()
-            .map_err(|e| crate::io::config::in_file(e, &plan_path))?;
+            .map_err(|e| crate::config::in_file(e, &plan_path))?;
         let have = digest_hex(plan.digest());
         let recorded = marker.and_then(|m| m.settings_digest);
         if recorded.as_deref() != Some(have.as_str()) {

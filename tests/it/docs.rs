@@ -6,7 +6,7 @@
 //! * docs/configuration.md has a row for every key of the configuration-file and validation-plan types, and the
 //!   documented defaults are the types' defaults.
 
-use grancasimir::io::config::{ConfigFile, IntruderSpec};
+use grancasimir::config::{ConfigFile, IntruderSpec};
 use grancasimir::md::MdSettings;
 use grancasimir::theory::ModelOptions;
 use grancasimir::validation::ValidationPlan;

@@ -2,7 +2,7 @@
 //! public API and the real binary.
 
 use crate::common::run_cli;
-use grancasimir::io::config::{ConfigFile, StateOverrides};
+use grancasimir::config::{ConfigFile, StateOverrides};
 use grancasimir::theory::casimir::{
     chain, chain_forces, nonadditivity, pair_force, pair_force_at, sign_change_packing_fraction,
     PressureTable, TableSettings,

@@ -2,7 +2,7 @@
 //! docs/theory.md section 7, and `reproduce --quick` through the real binary.
 
 use crate::common::run_cli;
-use grancasimir::io::config::ConfigFile;
+use grancasimir::config::ConfigFile;
 use grancasimir::theory::maps::curves::{
     chain_curve, figure_1b_curves, fit_logarithm, force_against_box_side, force_against_distance,
     force_against_packing_fraction, force_against_temperature, paper_options, square_configuration,

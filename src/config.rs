@@ -99,47 +99,47 @@ pub struct StateOverrides {
 pub const SHIPPED_CONFIGS: [(&str, &str); 11] = [
     (
         "data/configs/reference.toml",
-        include_str!("../../data/configs/reference.toml"),
+        include_str!("../data/configs/reference.toml"),
     ),
     (
         "data/configs/square.toml",
-        include_str!("../../data/configs/square.toml"),
+        include_str!("../data/configs/square.toml"),
     ),
     (
         "data/configs/triple-x.toml",
-        include_str!("../../data/configs/triple-x.toml"),
+        include_str!("../data/configs/triple-x.toml"),
     ),
     (
         "data/configs/triple-y.toml",
-        include_str!("../../data/configs/triple-y.toml"),
+        include_str!("../data/configs/triple-y.toml"),
     ),
     (
         "data/configs/chain-2.toml",
-        include_str!("../../data/configs/chain-2.toml"),
+        include_str!("../data/configs/chain-2.toml"),
     ),
     (
         "data/configs/chain-3.toml",
-        include_str!("../../data/configs/chain-3.toml"),
+        include_str!("../data/configs/chain-3.toml"),
     ),
     (
         "data/configs/chain-4.toml",
-        include_str!("../../data/configs/chain-4.toml"),
+        include_str!("../data/configs/chain-4.toml"),
     ),
     (
         "data/configs/chain-5.toml",
-        include_str!("../../data/configs/chain-5.toml"),
+        include_str!("../data/configs/chain-5.toml"),
     ),
     (
         "data/configs/chain-6.toml",
-        include_str!("../../data/configs/chain-6.toml"),
+        include_str!("../data/configs/chain-6.toml"),
     ),
     (
         "data/configs/chain-7.toml",
-        include_str!("../../data/configs/chain-7.toml"),
+        include_str!("../data/configs/chain-7.toml"),
     ),
     (
         "data/configs/chain-8.toml",
-        include_str!("../../data/configs/chain-8.toml"),
+        include_str!("../data/configs/chain-8.toml"),
     ),
 ];
 
@@ -178,11 +178,11 @@ impl ConfigFile {
     /// that does not exist relative to the working directory is read from the copy built into the binary,
     /// so the defaults and the README's commands work from any folder.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = match std::fs::read_to_string(path) {
-            Ok(text) => text,
-            Err(e) => match shipped_config(path) {
-                Some(text) if e.kind() == std::io::ErrorKind::NotFound => text.to_string(),
-                _ => return Err(Error::io(path, e)),
+        let text = match crate::io::fs::read_if_exists(path)? {
+            Some(text) => text,
+            None => match shipped_config(path) {
+                Some(text) => text.to_string(),
+                None => crate::io::fs::read_to_string(path)?,
             },
         };
         let mut config = Self::parse(&text).map_err(|e| match e {
