@@ -53,7 +53,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// An output folder that exists and would be overwritten.
-    #[error("output folder {path} already exists; pass --force to overwrite it (or --resume to continue a run)")]
+    #[error("output folder {path} already exists; pass --force to reuse it (or, for md and validate, --resume to continue a run)")]
     OutputExists {
         /// The folder.
         path: PathBuf,
@@ -65,6 +65,17 @@ pub enum Error {
     )]
     ForeignFolder {
         /// The folder.
+        path: PathBuf,
+        /// Why it is not the project's.
+        reason: String,
+    },
+    /// A file in an output folder that `--force` must not replace: not a file the project wrote.
+    #[error(
+        "{path} was not written by grancasimir ({reason}); --force only replaces grancasimir's own files: move it \
+         away yourself or choose another --out"
+    )]
+    ForeignFile {
+        /// The file.
         path: PathBuf,
         /// Why it is not the project's.
         reason: String,

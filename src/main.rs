@@ -35,6 +35,7 @@ fn exit_code(e: &anyhow::Error) -> u8 {
             | Error::Geometry(_)
             | Error::OutputExists { .. }
             | Error::ForeignFolder { .. }
+            | Error::ForeignFile { .. }
             | Error::Locked { .. },
         ) => 2,
         Some(_) => 1,

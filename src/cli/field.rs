@@ -2,7 +2,7 @@
 //! (SSW12 Fig. 5; docs/theory.md sections 6.5 and 9.8; [`crate::study::field`]), with the equilibria and the
 //! point table printed.
 
-use crate::cli::flags::{ModelFlags, TerminalProgress};
+use crate::cli::flags::{check_plot_paths, ModelFlags, OutputFolderFlags, TerminalProgress};
 use crate::math::fixed_points::EquilibriumKind;
 use crate::study::field::{self as study, FieldOutput, FieldSettings, DEFAULT_CONFIG};
 use crate::study::parse::{parse_grid, parse_point, parse_window, GridSize};
@@ -31,6 +31,9 @@ impl From<TrajectoryStarts> for study::TrajectoryStarts {
         }
     }
 }
+
+/// The name the CSV files of a field start with in the output folder.
+const CSV_STEM: &str = "field";
 
 /// Arguments of `grancasimir field`.
 #[derive(Debug, Clone, clap::Args)]
@@ -77,9 +80,10 @@ pub struct Args {
     /// Relative and absolute (in r) per-step tolerance of the Dormand-Prince trajectories.
     #[arg(long, default_value_t = 1e-6)]
     pub ode_tolerance: f64,
-    /// CSV prefix: PREFIX-grid.csv, PREFIX-equilibria.csv, PREFIX-trajectories.csv, PREFIX-points.csv.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The output folder: DIR/field-grid.csv, DIR/field-equilibria.csv, DIR/field-points.csv,
+    /// DIR/field-trajectories.csv.
+    #[command(flatten)]
+    pub output: OutputFolderFlags,
     /// Figure files (.png, .svg or .pdf; comma-separated to draw several, e.g. `f.png,f.svg`).
     #[arg(long, value_delimiter = ',')]
     pub plot: Vec<PathBuf>,
@@ -102,7 +106,7 @@ impl Args {
             start: self.start.clone(),
             points: self.points.clone(),
             ode_tolerance: self.ode_tolerance,
-            out: self.out.clone(),
+            out: self.output.out.as_ref().map(|dir| dir.join(CSV_STEM)),
             plot: self.plot.clone(),
         }
     }
@@ -114,7 +118,9 @@ const MAX_PRINTED: usize = 12;
 /// Run `grancasimir field`: compute and write, then print the equilibria and the point table.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
+    check_plot_paths(&settings.plot)?;
     let resolved = settings.model.resolve(&settings.config)?;
+    args.output.prepare(&study::csv_files(CSV_STEM))?;
     let output = study::execute_with(&settings, &resolved, &TerminalProgress::new())?;
     print_summary(&output);
     println!("points (|F| in T_0/r, angle from +x in degrees):");

@@ -128,6 +128,46 @@ impl FluidFlags {
     }
 }
 
+/// The output folder of a command that writes result files (`force`, `nonadditivity`, `structure`, `phase`,
+/// `field`): docs/configuration.md, "Output folders".
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct OutputFolderFlags {
+    /// Output folder for the CSV files (created if missing; an existing non-empty folder is used only with
+    /// --force).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Write into an existing non-empty --out folder: only files that grancasimir wrote (first line `# grancasimir`)
+    /// are replaced; any other file of the same name stops the command before it computes.
+    #[arg(long, requires = "out")]
+    pub force: bool,
+}
+
+impl OutputFolderFlags {
+    /// Check the folder and create it, before any work, for the files `names` that the command will write in it;
+    /// `None` without `--out`.
+    ///
+    /// # Errors
+    /// The folder may not be used ([`crate::io::folder::prepare_output_dir`]).
+    pub fn prepare(&self, names: &[String]) -> crate::Result<Option<PathBuf>> {
+        let Some(dir) = &self.out else {
+            return Ok(None);
+        };
+        crate::io::folder::prepare_output_dir(dir, self.force, names)?;
+        Ok(Some(dir.clone()))
+    }
+}
+
+/// Check that every figure path names a format that can be drawn (.png, .svg, .pdf), before any work.
+///
+/// # Errors
+/// The first path with another extension.
+pub fn check_plot_paths<'a>(paths: impl IntoIterator<Item = &'a PathBuf>) -> crate::Result<()> {
+    for path in paths {
+        crate::plot::format_of(path)?;
+    }
+    Ok(())
+}
+
 /// How a command prints its result.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum OutputFormat {

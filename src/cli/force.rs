@@ -1,8 +1,8 @@
 //! The `force` command: the fluctuation-induced force on every intruder of a configuration file
 //! (docs/theory.md sections 6.3 and 6.5; [`crate::study::force`]).
 
-use crate::cli::flags::{ModelFlags, OutputFormat};
-use crate::study::force::{compute, compute_from_structure, pair_line, write};
+use crate::cli::flags::{ModelFlags, OutputFolderFlags, OutputFormat};
+use crate::study::force::{compute, compute_from_structure, pair_line, write, CSV_FILE};
 use crate::study::model::Resolved;
 use std::path::Path;
 use std::path::PathBuf;
@@ -16,9 +16,9 @@ pub struct Args {
     /// State-point and model flags.
     #[command(flatten)]
     pub flags: ModelFlags,
-    /// Write the forces as CSV to this file (columns intruder,x,y,radius,f_x,f_y,f_abs,angle_deg).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The output folder: DIR/forces.csv (columns intruder,x,y,radius,f_x,f_y,f_abs,angle_deg).
+    #[command(flatten)]
+    pub output: OutputFolderFlags,
     /// Put the structure factors S_nn, S_nT measured by this `md` run folder (its summary.json; same phi and
     /// alpha) into g(k) in place of the theory's, and print the forces with their errors from the MD errors
     /// (docs/md-engine.md, "Forces from measured structure factors").
@@ -32,6 +32,7 @@ pub struct Args {
 /// Run `grancasimir force`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let resolved = args.flags.overrides().resolve(&args.config)?;
+    let out = args.output.prepare(&[CSV_FILE.to_string()])?;
     crate::cli::print_warnings(&resolved.warnings);
     if let Some(run) = &args.structure {
         return print_from_structure(&resolved, &args.config, run);
@@ -74,9 +75,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(pair) = report.pair {
         println!("{}", pair_line(pair));
     }
-    if let Some(out) = &args.out {
-        write(Some(out), &args.config, &resolved, &report)?;
-        println!("wrote {}", out.display());
+    if let Some(dir) = out {
+        let path = dir.join(CSV_FILE);
+        write(Some(&path), &args.config, &resolved, &report)?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -2,9 +2,9 @@
 //! (SSW12 Fig. 3; docs/theory.md section 6.5), optionally swept over the x position of another intruder
 //! ([`crate::study::nonadditivity`]).
 
-use crate::cli::flags::ModelFlags;
+use crate::cli::flags::{ModelFlags, OutputFolderFlags, OutputFormat};
 use crate::study::nonadditivity::{
-    compute, prepare, write, NonadditivityResult, NonadditivitySettings, Sweep,
+    compute, prepare, write, NonadditivityResult, NonadditivitySettings, Sweep, CSV_FILE,
 };
 use crate::theory::casimir::Nonadditivity;
 use std::path::PathBuf;
@@ -33,9 +33,12 @@ pub struct Args {
     /// State-point and model flags.
     #[command(flatten)]
     pub flags: ModelFlags,
-    /// Write the comparison (or the sweep) as CSV to this file.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The output folder: DIR/nonadditivity.csv, the comparison (or the sweep).
+    #[command(flatten)]
+    pub output: OutputFolderFlags,
+    /// Output on standard output: a table (`text`), the CSV of --out (`csv`) or JSON (`json`).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    pub format: OutputFormat,
 }
 
 impl Args {
@@ -51,7 +54,7 @@ impl Args {
                 points: self.points,
             }),
             model: self.flags.overrides(),
-            out: self.out.clone(),
+            out: self.output.out.as_ref().map(|dir| dir.join(CSV_FILE)),
         }
     }
 }
@@ -104,16 +107,34 @@ fn print_result(result: &NonadditivityResult) {
 /// Run `grancasimir nonadditivity`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
+    args.output.prepare(&[CSV_FILE.to_string()])?;
     let prepared = prepare(&settings)?;
     crate::cli::print_warnings(&prepared.resolved.warnings);
-    for line in &prepared.resolved.header_lines(&settings.config)[1..] {
-        println!("{line}");
-    }
     let result = compute(&settings, &prepared)?;
-    print_result(&result);
+    match args.format {
+        OutputFormat::Text => {
+            for line in &prepared.resolved.header_lines(&settings.config)[1..] {
+                println!("{line}");
+            }
+            print_result(&result);
+        }
+        OutputFormat::Csv => write(None, &prepared, &result)?,
+        OutputFormat::Json => {
+            let json = serde_json::json!({
+                "conventions": crate::study::model::CONVENTIONS,
+                "units": "lengths in r, forces in T_0/r",
+                "result": result,
+            });
+            println!("{}", serde_json::to_string_pretty(&json)?);
+        }
+    }
     if let Some(out) = &settings.out {
-        write(out, &prepared, &result)?;
-        println!("wrote {}", out.display());
+        write(Some(out), &prepared, &result)?;
+        if args.format == OutputFormat::Text {
+            println!("wrote {}", out.display());
+        } else {
+            eprintln!("wrote {}", out.display());
+        }
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! The `phase` command: a phase-diagram slice of the sign of the pair force `F_AB` (SSW12 Fig. 4a-d) in one plane
 //! of `(phi, D_AB, alpha)` ([`crate::study::phase`]), and a printed summary of its interfaces.
 
-use crate::cli::flags::{ModelSwitchFlags, TerminalProgress};
+use crate::cli::flags::{check_plot_paths, ModelSwitchFlags, OutputFolderFlags, TerminalProgress};
 use crate::study::parse::{parse_fixed, parse_grid, parse_range, Fixed, GridSize};
 use crate::study::phase::{self as study, PhaseOutput, PhaseSettings};
 use crate::theory::maps::phase::{InterfacePoint, Plane};
@@ -45,6 +45,9 @@ impl From<Quadrature> for study::Quadrature {
         }
     }
 }
+
+/// The name the CSV files of a slice start with in the output folder.
+const CSV_STEM: &str = "phase";
 
 /// Arguments of `grancasimir phase`.
 #[derive(Debug, Clone, clap::Args)]
@@ -106,9 +109,10 @@ pub struct Args {
     /// Model switches.
     #[command(flatten)]
     pub model: ModelSwitchFlags,
-    /// CSV prefix: writes PREFIX-grid.csv, PREFIX-interface.csv (and PREFIX-surface.csv with --surface).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The output folder: DIR/phase-grid.csv, DIR/phase-interface.csv (and DIR/phase-surface.csv with
+    /// --surface).
+    #[command(flatten)]
+    pub output: OutputFolderFlags,
     /// Heatmap figure files (.png, .svg or .pdf; comma-separated to draw several, e.g. `f.png,f.svg`).
     #[arg(long, value_delimiter = ',')]
     pub plot: Vec<PathBuf>,
@@ -135,7 +139,7 @@ impl Args {
             quadrature: self.quadrature.into(),
             colour_scale: self.colour_scale.into(),
             model: self.model.switches(),
-            out: self.out.clone(),
+            out: self.output.out.as_ref().map(|dir| dir.join(CSV_STEM)),
             plot: self.plot.clone(),
         }
     }
@@ -145,6 +149,8 @@ impl Args {
 /// `--rows`).
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
+    check_plot_paths(&settings.plot)?;
+    args.output.prepare(&study::csv_files(CSV_STEM))?;
     let output = study::execute_with(&settings, &TerminalProgress::new())?;
     let (px, py, pf) = settings.plane.parameters();
     let slice = &output.slice;

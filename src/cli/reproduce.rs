@@ -19,6 +19,10 @@ pub struct Args {
     /// Write into the repository's committed records: figures/ and data/reproduce/ of the current folder.
     #[arg(long)]
     pub in_repository: bool,
+    /// Reuse an existing, non-empty --out folder that `reproduce` wrote (a folder without its marker file is
+    /// refused, so a user's folder is never written into).
+    #[arg(long, requires = "out")]
+    pub force: bool,
     /// Coarse sweeps and grids (a few seconds; for tests and a first look).
     #[arg(long)]
     pub quick: bool,
@@ -54,6 +58,7 @@ impl Args {
         ReproduceSettings {
             out: self.out.clone(),
             in_repository: self.in_repository,
+            force: self.force,
             quick: self.quick,
             format: self.format.iter().map(|&f| f.into()).collect(),
         }

@@ -2,8 +2,8 @@
 //! sections 4-5) on a list or log grid of wavenumbers, as CSV, optionally with a figure
 //! ([`crate::study::structure`]).
 
-use crate::cli::flags::FluidFlags;
-use crate::study::structure::{compute, draw, write, StructureSettings};
+use crate::cli::flags::{check_plot_paths, FluidFlags, OutputFolderFlags};
+use crate::study::structure::{compute, draw, write, StructureSettings, CSV_FILE};
 use std::path::PathBuf;
 
 /// Arguments of `grancasimir structure`.
@@ -25,9 +25,10 @@ pub struct Args {
     /// Number of log-grid points [default 200].
     #[arg(long)]
     pub points: Option<usize>,
-    /// Write the CSV here instead of stdout (with several phi: `<stem>_phi<value>.<ext>` each).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The output folder: DIR/structure.csv (every phi in one long-format table with a `phi` column) instead of
+    /// standard output.
+    #[command(flatten)]
+    pub output: OutputFolderFlags,
     /// Render the normalised curves to this .png, .svg or .pdf file (one panel per phi).
     #[arg(long)]
     pub plot: Option<PathBuf>,
@@ -45,7 +46,7 @@ impl Args {
             k_min: self.k_min,
             k_max: self.k_max,
             points: self.points,
-            out: self.out.clone(),
+            out: self.output.out.as_ref().map(|dir| dir.join(CSV_FILE)),
             plot: self.plot.clone(),
             fluid: self.fluid.settings(),
         }
@@ -55,10 +56,15 @@ impl Args {
 /// Run `grancasimir structure`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
+    check_plot_paths(&settings.plot)?;
+    args.output.prepare(&[CSV_FILE.to_string()])?;
     let output = compute(&settings)?;
     for table in &output.tables {
         crate::cli::print_warnings(&table.warnings());
-        write(&settings, &output, table)?;
+    }
+    write(settings.out.as_deref(), &output)?;
+    if let Some(path) = &settings.out {
+        eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &settings.plot {
         draw(path, &output)?;

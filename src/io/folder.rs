@@ -358,6 +358,97 @@ impl RunFolderGuard {
     }
 }
 
+/// The first bytes of every text file the project writes (CSV provenance, Markdown reports).
+pub const OWN_FILE_START: &str = "# grancasimir";
+
+/// Make `dir` ready to receive `files` (names inside it) of a command that writes results into an output folder
+/// (`force`, `nonadditivity`, `structure`, `phase`, `field`), before any work is done:
+///
+/// * a missing folder is created (with its parents); an empty one is used as it is;
+/// * an existing, non-empty folder is used only with `force`, and even then every one of `files` that exists
+///   must be the project's own (its first line starts with [`OWN_FILE_START`]): a user's file is never replaced.
+///   Other files in the folder are left alone.
+///
+/// # Errors
+/// [`Error::OutputExists`] without `force`; [`Error::ForeignFolder`] for a path that is not a folder;
+/// [`Error::ForeignFile`] for a file the project did not write; [`Error::Io`].
+pub fn prepare_output_dir(dir: &Path, force: bool, files: &[String]) -> Result<()> {
+    match crate::io::fs::symlink_metadata(dir)? {
+        None => return crate::io::fs::create_dir_all(dir),
+        Some(m) if !m.is_dir() => {
+            return Err(Error::ForeignFolder {
+                path: dir.to_path_buf(),
+                reason: "it is not a folder".into(),
+            })
+        }
+        Some(_) => {}
+    }
+    if crate::io::fs::read_dir(dir)?.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        return Err(Error::OutputExists {
+            path: dir.to_path_buf(),
+        });
+    }
+    for name in files {
+        let path = dir.join(name);
+        if crate::io::fs::symlink_metadata(&path)?.is_none() {
+            continue;
+        }
+        let mut start = [0u8; OWN_FILE_START.len()];
+        let own = crate::io::fs::open(&path).is_ok_and(|mut f| {
+            std::io::Read::read_exact(&mut f, &mut start).is_ok()
+                && start == OWN_FILE_START.as_bytes()
+        });
+        if !own {
+            return Err(Error::ForeignFile {
+                path,
+                reason: format!("its first line does not start with `{OWN_FILE_START}`"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Make `dir` ready for a command that writes a whole tree of results into it (`reproduce --out DIR`: figures
+/// and data of many kinds, not only text files), before any work:
+///
+/// * a missing or empty folder is created and given the marker ([`MARKER`]) of `command`;
+/// * an existing, non-empty folder is used only with `force`, and only if its marker says `command` wrote it;
+///   files of the folder that the command does not write are left alone.
+///
+/// # Errors
+/// [`Error::OutputExists`] without `force`; [`Error::ForeignFolder`] for a path that is not a folder, a folder
+/// without the marker or one of another command; [`Error::Io`].
+pub fn prepare_marked_dir(dir: &Path, force: bool, command: &str) -> Result<()> {
+    prepare_output_dir(dir, force, &[])?;
+    if let Some(marker) = read_marker(dir)? {
+        if marker.command != command {
+            return Err(Error::ForeignFolder {
+                path: dir.to_path_buf(),
+                reason: format!("it is a folder of `{}`, not of `{command}`", marker.command),
+            });
+        }
+        return Ok(());
+    }
+    if !crate::io::fs::read_dir(dir)?.is_empty() {
+        return Err(Error::ForeignFolder {
+            path: dir.to_path_buf(),
+            reason: format!("it has no {MARKER} marker, so grancasimir did not write it"),
+        });
+    }
+    write_marker(
+        dir,
+        &Marker {
+            command: command.into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            settings_digest: None,
+            replaces: None,
+        },
+    )
+}
+
 /// Write `text` to `path` atomically (a result file: CSV, JSON, Markdown).
 ///
 /// # Errors
@@ -369,6 +460,55 @@ pub fn write_result(path: &Path, text: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn output_folders_are_created_reused_with_force_and_never_replace_a_users_file() {
+        let base = scratch("prepare");
+        let dir = base.join("new/out");
+        let files = vec!["grid.csv".to_string(), "notes.csv".to_string()];
+        prepare_output_dir(&dir, false, &files).unwrap();
+        assert!(dir.is_dir());
+        prepare_output_dir(&dir, false, &files).unwrap(); // still empty
+        std::fs::write(dir.join("grid.csv"), "# grancasimir 0.1.0\nx\n1\n").unwrap();
+        let e = prepare_output_dir(&dir, false, &files).unwrap_err();
+        assert!(matches!(e, Error::OutputExists { .. }), "{e}");
+        prepare_output_dir(&dir, true, &files).unwrap();
+        std::fs::write(dir.join("notes.csv"), "my own notes\n").unwrap();
+        let e = prepare_output_dir(&dir, true, &files).unwrap_err();
+        assert!(matches!(e, Error::ForeignFile { .. }), "{e}");
+        assert!(e.to_string().contains("notes.csv"), "{e}");
+        assert_eq!(
+            std::fs::read_to_string(dir.join("notes.csv")).unwrap(),
+            "my own notes\n"
+        );
+        std::fs::write(base.join("file"), "x").unwrap();
+        let e = prepare_output_dir(&base.join("file"), true, &files).unwrap_err();
+        assert!(matches!(e, Error::ForeignFolder { .. }), "{e}");
+        std::fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn marked_folders_are_reused_only_by_their_command_and_with_force() {
+        let base = scratch("marked");
+        let dir = base.join("out");
+        prepare_marked_dir(&dir, false, "reproduce").unwrap();
+        assert_eq!(read_marker(&dir).unwrap().unwrap().command, "reproduce");
+        let e = prepare_marked_dir(&dir, false, "reproduce").unwrap_err();
+        assert!(matches!(e, Error::OutputExists { .. }), "{e}");
+        prepare_marked_dir(&dir, true, "reproduce").unwrap();
+        let e = prepare_marked_dir(&dir, true, "md").unwrap_err();
+        assert!(matches!(e, Error::ForeignFolder { .. }), "{e}");
+        let users = base.join("users");
+        std::fs::create_dir_all(&users).unwrap();
+        std::fs::write(users.join("thesis.tex"), "mine").unwrap();
+        let e = prepare_marked_dir(&users, true, "reproduce").unwrap_err();
+        assert!(matches!(e, Error::ForeignFolder { .. }), "{e}");
+        assert_eq!(
+            std::fs::read_to_string(users.join("thesis.tex")).unwrap(),
+            "mine"
+        );
+        std::fs::remove_dir_all(&base).unwrap();
+    }
 
     fn scratch(name: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("gc-folder-{}-{name}", std::process::id()));

@@ -414,6 +414,20 @@ fn trajectory_starts(
 }
 
 /// Write PREFIX-grid.csv, PREFIX-equilibria.csv, PREFIX-trajectories.csv and PREFIX-points.csv.
+/// The CSV files of a field under a prefix: `PREFIX-grid.csv`, `-equilibria.csv`, `-points.csv`,
+/// `-trajectories.csv`.
+pub const CSV_SUFFIXES: [&str; 4] = [
+    "-grid.csv",
+    "-equilibria.csv",
+    "-points.csv",
+    "-trajectories.csv",
+];
+
+/// The names of the CSV files written under the prefix `stem` (inside an output folder).
+pub fn csv_files(stem: &str) -> Vec<String> {
+    CSV_SUFFIXES.iter().map(|s| format!("{stem}{s}")).collect()
+}
+
 fn write_csv_files(
     settings: &FieldSettings,
     output: &FieldOutput,
@@ -422,7 +436,7 @@ fn write_csv_files(
     prefix: &Path,
 ) -> crate::Result<Vec<PathBuf>> {
     let map = &output.map;
-    let path = with_suffix(prefix, "-grid.csv");
+    let path = with_suffix(prefix, CSV_SUFFIXES[0]);
     let mut rows = Vec::new();
     for (iy, &y) in map.grid.ys.iter().enumerate() {
         for (ix, &x) in map.grid.xs.iter().enumerate() {
@@ -448,7 +462,7 @@ fn write_csv_files(
         &rows,
     )?;
     let mut files = vec![path];
-    let path = with_suffix(prefix, "-equilibria.csv");
+    let path = with_suffix(prefix, CSV_SUFFIXES[1]);
     let text_rows: Vec<Vec<String>> = map
         .equilibria
         .iter()
@@ -467,14 +481,14 @@ fn write_csv_files(
     let mut h = header.to_vec();
     h.push(format!("equilibria: Newton from grid cells where both components change sign, |F| <= {EQUILIBRIUM_TOLERANCE:e}; eigenvalues of dF/dx (1/time)"));
     write_csv(
-        &path,
+        Some(&path),
         &h,
         &["x", "y", "kind", "eig1_re", "eig1_im", "eig2_re", "eig2_im"],
         &text_rows,
     )?;
     files.push(path);
     files.push(write_trajectories(settings, output, field, header, prefix)?);
-    let path = with_suffix(prefix, "-points.csv");
+    let path = with_suffix(prefix, CSV_SUFFIXES[2]);
     let text_rows: Vec<Vec<String>> = output
         .table
         .iter()
@@ -491,7 +505,7 @@ fn write_csv_files(
     let mut h = header.to_vec();
     h.push("points: |F| (T_0/r) and angle of F from +x (degrees, counter-clockwise) on the test intruder".into());
     write_csv(
-        &path,
+        Some(&path),
         &h,
         &["name", "x", "y", "f_abs", "angle_deg"],
         &text_rows,
@@ -507,7 +521,7 @@ fn write_trajectories(
     header: &[String],
     prefix: &Path,
 ) -> crate::Result<PathBuf> {
-    let path = with_suffix(prefix, "-trajectories.csv");
+    let path = with_suffix(prefix, CSV_SUFFIXES[3]);
     let mut text_rows = Vec::new();
     for (i, t) in output.map.trajectories.iter().enumerate() {
         let last = *t.path.points.last().unwrap_or(&t.start);
@@ -529,7 +543,7 @@ fn write_trajectories(
         crate::theory::maps::field::CAPTURE_OF_SPACING
     ));
     write_csv(
-        &path,
+        Some(&path),
         &h,
         &["trajectory", "step", "x", "y", "stop"],
         &text_rows,

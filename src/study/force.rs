@@ -16,7 +16,10 @@ pub struct ForceSettings {
     pub out: Option<PathBuf>,
 }
 
-/// The CSV columns of the forces.
+/// The file the forces are written to in an output folder.
+pub const CSV_FILE: &str = "forces.csv";
+
+/// The columns of the forces CSV.
 pub const FORCE_COLUMNS: [&str; 8] = [
     "intruder",
     "x",
@@ -99,10 +102,7 @@ pub fn write(
             ]
         })
         .collect();
-    match out {
-        Some(out) => write_csv(out, &header, &FORCE_COLUMNS, &rows),
-        None => crate::io::csv_out::write_text_table(None, &header, &FORCE_COLUMNS, &rows),
-    }
+    write_csv(out, &header, &FORCE_COLUMNS, &rows)
 }
 
 /// The forces with the MD's measured structure factors in the integrand ([`crate::validation::from_structure`]).

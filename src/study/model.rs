@@ -208,17 +208,18 @@ impl Resolved {
     }
 }
 
-/// Write `#` header lines (after the provenance lines), a CSV header and string rows to `out`.
+/// Write `#` header lines (after the provenance lines), a CSV header and string rows to `out` (standard output
+/// for `None`).
 ///
 /// # Errors
 /// The file cannot be written.
 pub fn write_csv(
-    out: &Path,
+    out: Option<&Path>,
     header_lines: &[String],
     columns: &[&str],
     rows: &[Vec<String>],
 ) -> crate::Result<()> {
-    crate::io::csv_out::write_text_table(Some(out), header_lines, columns, rows)
+    crate::io::csv_out::write_text_table(out, header_lines, columns, rows)
 }
 
 /// The index of the intruder named `name`, given as `flag` (`--target`, `--sweep-x`).

@@ -47,7 +47,7 @@ pub struct Prepared {
 }
 
 /// One position of a sweep: the force on the target in the full configuration and the sum of its pair forces.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SweepRow {
     /// x of the moved intruder (r).
     pub x: f64,
@@ -60,7 +60,8 @@ pub struct SweepRow {
 }
 
 /// What the nonadditivity study computed.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum NonadditivityResult {
     /// One comparison.
     Comparison(Nonadditivity),
@@ -150,11 +151,19 @@ fn term_row(term: &str, f: [f64; 2]) -> Vec<String> {
     ]
 }
 
-/// Write `result` as CSV to `out`: the terms of the comparison, or one row per sweep position.
+/// The file [`write`] writes in an output folder.
+pub const CSV_FILE: &str = "nonadditivity.csv";
+
+/// Write `result` as CSV to `out` (standard output for `None`): the terms of the comparison, or one row per sweep
+/// position.
 ///
 /// # Errors
 /// The file cannot be written.
-pub fn write(out: &Path, prepared: &Prepared, result: &NonadditivityResult) -> crate::Result<()> {
+pub fn write(
+    out: Option<&Path>,
+    prepared: &Prepared,
+    result: &NonadditivityResult,
+) -> crate::Result<()> {
     let mut header = prepared.header.clone();
     match result {
         NonadditivityResult::Comparison(report) => {

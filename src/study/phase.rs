@@ -492,6 +492,15 @@ pub fn write(settings: &PhaseSettings, output: &PhaseOutput) -> anyhow::Result<V
     Ok(files)
 }
 
+/// The CSV files of a slice under a prefix: `PREFIX-grid.csv`, `-interface.csv` and, with `--surface`,
+/// `-surface.csv`.
+pub const CSV_SUFFIXES: [&str; 3] = ["-grid.csv", "-interface.csv", "-surface.csv"];
+
+/// The names of the CSV files written under the prefix `stem` (inside an output folder).
+pub fn csv_files(stem: &str) -> Vec<String> {
+    CSV_SUFFIXES.iter().map(|s| format!("{stem}{s}")).collect()
+}
+
 fn write_csv_files(
     settings: &PhaseSettings,
     output: &PhaseOutput,
@@ -501,7 +510,7 @@ fn write_csv_files(
     let (px, py, pf) = plane.parameters();
     let slice = &output.slice;
     let header = header_lines(settings, slice.fixed, pf);
-    let grid_path = with_suffix(prefix, "-grid.csv");
+    let grid_path = with_suffix(prefix, CSV_SUFFIXES[0]);
     let mut rows_out = Vec::with_capacity(slice.xs.len() * slice.ys.len());
     for (iy, y) in slice.ys.iter().enumerate() {
         for (ix, x) in slice.xs.iter().enumerate() {
@@ -515,7 +524,7 @@ fn write_csv_files(
         &rows_out,
     )?;
     let mut files = vec![grid_path];
-    let interface_path = with_suffix(prefix, "-interface.csv");
+    let interface_path = with_suffix(prefix, CSV_SUFFIXES[1]);
     let points = slice
         .interface
         .iter()
@@ -541,7 +550,7 @@ fn write_csv_files(
     )?;
     files.push(interface_path);
     if settings.surface {
-        let surface_path = with_suffix(prefix, "-surface.csv");
+        let surface_path = with_suffix(prefix, CSV_SUFFIXES[2]);
         let points = output.surface.iter().flat_map(|(_, points)| points.iter());
         let rows_out = interface_rows(Plane::PhiD, points);
         let mut surface_header = header;

@@ -8,6 +8,7 @@ use crate::io::csv_out::write_table;
 use crate::math::grid::log_grid;
 use crate::plot::lines::{render, split_by_sign, LegendPosition, Panel, Scale, Series};
 use crate::study::state::FluidSettings;
+use crate::theory::hydrodynamics::StructureFactors;
 use crate::theory::{DrivenFluid, ModelOptions};
 use std::path::{Path, PathBuf};
 
@@ -21,7 +22,12 @@ pub const DEFAULT_POINTS: usize = 200;
 pub const MAX_POINTS: usize = 1_000_000;
 
 /// The CSV columns (raw reduced units; `s_nn` is not divided by n), the fields of [`StructureRow`] in order.
-pub const COLUMNS: [&str; 8] = ["k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex"];
+pub const COLUMNS: [&str; 9] = [
+    "phi", "k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex",
+];
+
+/// The file [`write`] writes in an output folder: every packing fraction in one long-format table.
+pub const CSV_FILE: &str = "structure.csv";
 
 /// Settings of the structure study.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -36,7 +42,7 @@ pub struct StructureSettings {
     pub k_max: Option<f64>,
     /// Number of log-grid points [default 200].
     pub points: Option<usize>,
-    /// The CSV file (with several phi: `<stem>_phi<value>.<ext>` each); none: standard output.
+    /// The CSV file (every phi in one long-format table); none: standard output.
     pub out: Option<PathBuf>,
     /// Figure file of the normalised curves (.png, .svg or .pdf; one panel per phi).
     pub plot: Option<PathBuf>,
@@ -44,21 +50,13 @@ pub struct StructureSettings {
     pub fluid: FluidSettings,
 }
 
-/// One row of a structure table (raw reduced units, see [`COLUMNS`]).
+/// One row of a structure table (raw reduced units, see [`COLUMNS`]): the structure factors of the theory at one
+/// wavenumber and the pressure integrand built from them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StructureRow {
-    /// Wavenumber (1/r).
-    pub k: f64,
-    /// Density structure factor (1/r^2, not divided by n).
-    pub s_nn: f64,
-    /// Density-temperature structure factor (T).
-    pub s_nt: f64,
-    /// Temperature structure factor (T^2 r^2).
-    pub s_tt: f64,
-    /// Longitudinal velocity structure factor (T).
-    pub s_par: f64,
-    /// Transverse velocity structure factor (T).
-    pub s_perp: f64,
+    /// The structure factors at `factors.k` (1/r): s_nn in 1/r^2 (not divided by n), s_nt in T, s_tt in T^2 r^2,
+    /// s_par and s_perp in T.
+    pub factors: StructureFactors,
     /// Pressure integrand g = f' s_nt + (1/2) T f'' s_nn (T).
     pub g: f64,
     /// Excess integrand g - g_eq (T).
@@ -68,31 +66,19 @@ pub struct StructureRow {
 impl StructureRow {
     /// The row of `fluid` at wavenumber `k`.
     pub fn of(fluid: &DrivenFluid, k: f64) -> Self {
-        let s = fluid.structure_factors(k);
         let g = fluid.integrand(k);
         StructureRow {
-            k,
-            s_nn: s.s_nn,
-            s_nt: s.s_nt,
-            s_tt: s.s_tt,
-            s_par: s.s_par,
-            s_perp: s.s_perp,
+            factors: fluid.structure_factors(k),
             g,
             g_ex: g - fluid.equilibrium_plateau(),
         }
     }
 
-    /// The values in the order of [`COLUMNS`].
+    /// The values in the order of [`COLUMNS`] after `phi`.
     pub fn values(&self) -> [f64; 8] {
+        let s = &self.factors;
         [
-            self.k,
-            self.s_nn,
-            self.s_nt,
-            self.s_tt,
-            self.s_par,
-            self.s_perp,
-            self.g,
-            self.g_ex,
+            s.k, s.s_nn, s.s_nt, s.s_tt, s.s_par, s.s_perp, self.g, self.g_ex,
         ]
     }
 }
@@ -220,21 +206,6 @@ pub fn compute(settings: &StructureSettings) -> anyhow::Result<StructureOutput> 
     })
 }
 
-fn output_path(out: &Path, phi: f64, several: bool) -> PathBuf {
-    if !several {
-        return out.to_path_buf();
-    }
-    let stem = out
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("structure");
-    let name = match out.extension().and_then(|e| e.to_str()) {
-        Some(ext) => format!("{stem}_phi{phi}.{ext}"),
-        None => format!("{stem}_phi{phi}"),
-    };
-    out.with_file_name(name)
-}
-
 /// Up to this many wavenumbers, the header also lists the normalised values (as `#` lines, so the CSV stays
 /// raw), for reading at a glance.
 const NORMALISED_ROWS_MAX: usize = 20;
@@ -249,12 +220,12 @@ fn normalised_lines(fluid: &DrivenFluid, rows: &[StructureRow]) -> Vec<String> {
     for r in rows {
         lines.push(format!(
             "normalised: {}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6e}",
-            r.k,
-            r.s_nn / n,
-            r.s_nt / t,
-            r.s_tt * n / (t * t),
-            r.s_par / t,
-            r.s_perp / t,
+            r.factors.k,
+            r.factors.s_nn / n,
+            r.factors.s_nt / t,
+            r.factors.s_tt * n / (t * t),
+            r.factors.s_par / t,
+            r.factors.s_perp / t,
             r.g / t,
             r.g_ex / t
         ));
@@ -299,25 +270,24 @@ fn header_lines(table: &StructureTable, options: &ModelOptions) -> Vec<String> {
     header
 }
 
-/// Write one table of `output`: to its file (`settings.out`, one per packing fraction when there are several),
-/// or to standard output.
+/// Write every table of `output` as one long-format CSV (a `phi` column, then the rows of each packing fraction
+/// in turn) to `out`, or to standard output for `None`. The `#` lines hold each state point's header lines in turn.
 ///
 /// # Errors
 /// The file cannot be written.
-pub fn write(
-    settings: &StructureSettings,
-    output: &StructureOutput,
-    table: &StructureTable,
-) -> crate::Result<()> {
-    let header = header_lines(table, &output.options);
-    let rows: Vec<Vec<f64>> = table.rows.iter().map(|r| r.values().to_vec()).collect();
-    let several = output.tables.len() > 1;
-    let phi = table.fluid.state_point().packing_fraction();
-    let out = settings
-        .out
-        .as_deref()
-        .map(|o| output_path(o, phi, several));
-    write_table(out.as_deref(), &header, &COLUMNS, &rows)
+pub fn write(out: Option<&Path>, output: &StructureOutput) -> crate::Result<()> {
+    let mut header = Vec::new();
+    let mut rows = Vec::new();
+    for table in &output.tables {
+        header.extend(header_lines(table, &output.options));
+        let phi = table.fluid.state_point().packing_fraction();
+        rows.extend(table.rows.iter().map(|r| {
+            let mut row = vec![phi];
+            row.extend(r.values());
+            row
+        }));
+    }
+    write_table(out, &header, &COLUMNS, &rows)
 }
 
 /// Draw the figure of `output` to `path`: one panel per state point.

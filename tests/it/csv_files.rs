@@ -1,4 +1,5 @@
-//! Every CSV the project commits under `data/` (and, from the figures test, every CSV a fresh `reproduce` writes)
+//! Every CSV the project commits under `data/` (and, from the tests of each command, every CSV a fresh `reproduce`,
+//! `force`, `nonadditivity`, `structure`, `phase`, `field`, `md` and `validate` writes)
 //! loads as `pandas.read_csv(path, comment='#')` would: one header, every row with as many fields, and every
 //! column either numeric throughout (NaN or empty for a missing value) or text throughout.
 
@@ -50,6 +51,19 @@ pub(crate) fn check_csv(path: &Path) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Check every CSV under `dir` (a fresh output folder of a command), panicking with the first broken rule; the
+/// number of files checked.
+pub(crate) fn check_every_csv_in(dir: &Path) -> usize {
+    let mut files = Vec::new();
+    csv_files(dir, &mut files);
+    for path in &files {
+        if let Err(e) = check_csv(path) {
+            panic!("{e}");
+        }
+    }
+    files.len()
 }
 
 fn csv_files(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -502,15 +502,16 @@ fn temporary(name: &str) -> PathBuf {
 
 #[test]
 fn cli_force_on_the_reference_pair() {
-    let csv = temporary("reference.csv");
+    let out = temporary("reference");
     let text = stdout(&[
         "force",
         "data/configs/reference.toml",
         "--geometry",
         "axis",
         "--out",
-        csv.to_str().unwrap(),
+        out.to_str().unwrap(),
     ]);
+    let csv = out.join("forces.csv");
     assert!(
         text.contains("F_AB > 0 repulsion") && text.contains("Cartesian force ON each intruder"),
         "{text}"
@@ -538,6 +539,32 @@ fn cli_force_on_the_reference_pair() {
     let row = written.lines().find(|l| l.starts_with("A,")).unwrap();
     let f_x: f64 = row.split(',').nth(4).unwrap().parse().unwrap();
     assert!((f_x / 0.0385 - 1.0).abs() < REFERENCE_RELATIVE, "{row}");
+    assert_eq!(crate::csv_files::check_every_csv_in(&out), 1);
+    // The folder now holds a file: reused only with --force, and then only grancasimir's own files are replaced.
+    let again = run_cli(&[
+        "force",
+        "data/configs/reference.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    let forced = [
+        "force",
+        "data/configs/reference.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ];
+    assert!(run_cli(&forced).status.success());
+    std::fs::write(&csv, "intruder\nmy own numbers\n").unwrap();
+    let refused = run_cli(&forced);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("was not written by grancasimir"));
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap(),
+        "intruder\nmy own numbers\n"
+    );
 }
 
 #[test]
@@ -603,7 +630,8 @@ fn cli_nonadditivity_and_sweep() {
         text.contains("sum of pairs") && text.contains("nonadditivity e ="),
         "{text}"
     );
-    let csv = temporary("sweep.csv");
+    let out = temporary("sweep");
+    let csv = out.join("nonadditivity.csv");
     stdout(&[
         "nonadditivity",
         "data/configs/triple-x.toml",
@@ -620,12 +648,30 @@ fn cli_nonadditivity_and_sweep() {
         "--points",
         "3",
         "--out",
-        csv.to_str().unwrap(),
+        out.to_str().unwrap(),
     ]);
     let written = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<&str> = written.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows[0], "x_C,full_x,full_y,pair_sum_x,pair_sum_y,e");
     assert_eq!(rows.len(), 4);
+    assert_eq!(crate::csv_files::check_every_csv_in(&out), 1);
+    // --format csv and json on standard output.
+    let triple = [
+        "nonadditivity",
+        "data/configs/triple-x.toml",
+        "--target",
+        "A",
+    ];
+    let csv_text = stdout(&[&triple[..], &["--format", "csv"]].concat());
+    let rows: Vec<&str> = csv_text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows[0], "term,f_x,f_y,f_abs");
+    assert_eq!(rows.len(), 5, "full, two pairs, their sum: {csv_text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout(&[&triple[..], &["--format", "json"]].concat())).unwrap();
+    assert!(
+        json["result"]["comparison"]["deviation"].as_f64().unwrap() > 0.0,
+        "{json}"
+    );
     let out = run_cli(&[
         "nonadditivity",
         "data/configs/triple-x.toml",
@@ -710,12 +756,13 @@ fn cli_warns_in_the_depletion_regime() {
         ),
     )
     .unwrap();
-    let csv = temporary("close.csv");
+    let folder = temporary("close");
+    let csv = folder.join("forces.csv");
     let out = run_cli(&[
         "force",
         path.to_str().unwrap(),
         "--out",
-        csv.to_str().unwrap(),
+        folder.to_str().unwrap(),
     ]);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr)

@@ -115,7 +115,7 @@ fn sweep_quadrature_agrees_with_the_standard_tables() {
 #[test]
 fn phase_cli_writes_grid_interface_surface_and_figure() {
     let dir = std::env::temp_dir().join(format!("grancasimir-maps-phase-{}", std::process::id()));
-    let prefix = dir.join("p");
+    let out = dir.join("p");
     let plot = dir.join("p.png");
     let output = run_cli(&[
         "phase",
@@ -131,7 +131,7 @@ fn phase_cli_writes_grid_interface_surface_and_figure() {
         "40",
         "--surface",
         "--out",
-        prefix.to_str().unwrap(),
+        out.to_str().unwrap(),
         "--plot",
         plot.to_str().unwrap(),
     ]);
@@ -143,7 +143,7 @@ fn phase_cli_writes_grid_interface_surface_and_figure() {
     );
     assert!(stdout.contains("alpha = 0.8: phi_c = 0.551"), "{stdout}");
     let header = |suffix: &str| -> String {
-        let text = std::fs::read_to_string(dir.join(format!("p-{suffix}.csv"))).unwrap();
+        let text = std::fs::read_to_string(out.join(format!("phase-{suffix}.csv"))).unwrap();
         assert!(text.contains("# phase slice: plane phi-alpha, fixed d = 30"));
         text.lines()
             .find(|l| !l.starts_with('#'))
@@ -153,6 +153,7 @@ fn phase_cli_writes_grid_interface_surface_and_figure() {
     assert_eq!(header("grid"), "phi,alpha,f");
     assert_eq!(header("interface"), "phi,d,alpha,branch");
     assert_eq!(header("surface"), "phi,d,alpha,branch");
+    assert_eq!(crate::csv_files::check_every_csv_in(&out), 3);
     assert!(std::fs::metadata(&plot).unwrap().len() > 10_000);
     let bad = run_cli(&["phase", "--plane", "phi-alpha", "--fixed", "alpha=0.8"]);
     assert_eq!(bad.status.code(), Some(2));
@@ -293,7 +294,7 @@ fn square_field_at_phi_054_has_attractive_subdomains() {
 #[test]
 fn field_cli_writes_its_four_tables_and_the_figure() {
     let dir = std::env::temp_dir().join(format!("grancasimir-maps-field-{}", std::process::id()));
-    let prefix = dir.join("f");
+    let out = dir.join("f");
     let plot = dir.join("f.svg");
     let output = run_cli(&[
         "field",
@@ -306,7 +307,7 @@ fn field_cli_writes_its_four_tables_and_the_figure() {
         "--start",
         "35,75;165,125",
         "--out",
-        prefix.to_str().unwrap(),
+        out.to_str().unwrap(),
         "--plot",
         plot.to_str().unwrap(),
     ]);
@@ -317,20 +318,21 @@ fn field_cli_writes_its_four_tables_and_the_figure() {
         String::from_utf8_lossy(&output.stderr)
     );
     let header = |suffix: &str| -> String {
-        let text = std::fs::read_to_string(dir.join(format!("f-{suffix}.csv"))).unwrap();
+        let text = std::fs::read_to_string(out.join(format!("field-{suffix}.csv"))).unwrap();
         text.lines()
             .find(|l| !l.starts_with('#'))
             .unwrap()
             .to_string()
     };
     assert_eq!(header("grid"), "x,y,f_x,f_y,f_abs,angle_deg,attraction");
+    assert_eq!(crate::csv_files::check_every_csv_in(&out), 4);
     assert_eq!(
         header("equilibria"),
         "x,y,kind,eig1_re,eig1_im,eig2_re,eig2_im"
     );
     assert_eq!(header("trajectories"), "trajectory,step,x,y,stop");
     assert_eq!(header("points"), "name,x,y,f_abs,angle_deg");
-    let trajectories = std::fs::read_to_string(dir.join("f-trajectories.csv")).unwrap();
+    let trajectories = std::fs::read_to_string(out.join("field-trajectories.csv")).unwrap();
     assert!(
         trajectories.lines().any(|l| l.starts_with("9,")),
         "10 trajectories"

@@ -257,6 +257,21 @@ fn reproduce_quick_writes_every_file() {
     );
     let summary = std::fs::read_to_string(dir.join("data/summary.md")).unwrap();
     assert!(summary.contains("| statement | SSW12 | ours |"));
+    // The folder is reproduce's now: a second run needs --force (refused before any work); a user's
+    // folder is refused even with it.
+    let again = run_cli(&["reproduce", "--quick", "--out", dir.to_str().unwrap()]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    let users = dir.join("data");
+    let refused = run_cli(&[
+        "reproduce",
+        "--quick",
+        "--force",
+        "--out",
+        users.to_str().unwrap(),
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("did not write it"));
     assert!(!summary.contains("Not produced"), "{summary}");
     // Table 1 in long format: every rule at both state points, four points each, numeric columns.
     let table = std::fs::read_to_string(dir.join("data/table1.csv")).unwrap();

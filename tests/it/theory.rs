@@ -475,7 +475,7 @@ mod cli {
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
         assert_eq!(
             header,
-            ["k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex"]
+            ["phi", "k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex"]
         );
         let values: Vec<f64> = lines
             .next()
@@ -585,7 +585,7 @@ mod cli {
     fn structure_writes_csv_and_figure() {
         let dir =
             std::env::temp_dir().join(format!("grancasimir-structure-it-{}", std::process::id()));
-        let csv = dir.join("sf.csv");
+        let csv = dir.join("sf");
         let png = dir.join("sf.png");
         let out = run_cli(&[
             "structure",
@@ -603,10 +603,18 @@ mod cli {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        let text = std::fs::read_to_string(dir.join("sf_phi0.66.csv")).unwrap();
+        // One long-format table: a header, then 30 rows for each phi, the phi column first.
+        let text = std::fs::read_to_string(csv.join("structure.csv")).unwrap();
         assert!(text.starts_with("# grancasimir"));
-        assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 31);
-        assert!(dir.join("sf_phi0.24.csv").exists());
+        let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        assert_eq!(rows.len(), 61);
+        assert!(rows[0].starts_with("phi,k,s_nn"), "{}", rows[0]);
+        assert!(rows[1].starts_with("0.24,") && rows[60].starts_with("0.66,"));
+        assert_eq!(crate::csv_files::check_every_csv_in(&csv), 1);
+        // A figure format that cannot be drawn is refused before anything is computed or written.
+        let bad = run_cli(&["structure", "--phi", "0.24", "--plot", "s.jpg"]);
+        assert_eq!(bad.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&bad.stderr).contains("s.jpg"));
         assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -106,7 +106,7 @@ pub(crate) fn figure_3(
         })
         .collect();
     write_csv(
-        &md_csv,
+        Some(&md_csv),
         &header(&[
             "SSW12 Fig. 3a-b, our MD at phi = 0.24: the force on A (F T_0/T_s, T_0/r) with one standard error per component",
         ]),
@@ -165,7 +165,7 @@ fn write_terms(
     ]);
     h.push(format!("triple-y e = {e_y}; triple-x e = {e_x}"));
     let csv = layout.data.join("fig3ab-triples.csv");
-    write_csv(&csv, &h, &["term", "f_x", "f_y", "f_abs"], &rows)?;
+    write_csv(Some(&csv), &h, &["term", "f_x", "f_y", "f_abs"], &rows)?;
     out.files.push(csv);
     Ok(())
 }

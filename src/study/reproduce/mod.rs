@@ -38,6 +38,9 @@ pub struct ReproduceSettings {
     pub out: Option<PathBuf>,
     /// Write into the repository's committed records: figures/ and data/reproduce/ of the current folder.
     pub in_repository: bool,
+    /// Reuse an existing, non-empty `out` folder that `reproduce` wrote (its marker file); without it such a
+    /// folder is refused. The default folder is reused without it.
+    pub force: bool,
     /// Coarse sweeps and grids (a few seconds; for tests and a first look).
     pub quick: bool,
     /// Figure formats [default: png, svg].
@@ -264,8 +267,11 @@ pub fn execute_with(
     progress: &dyn Progress,
 ) -> anyhow::Result<ReproduceOutput> {
     let layout = Layout::of(settings);
+    if let (Some(dir), false) = (&settings.out, settings.in_repository) {
+        crate::io::folder::prepare_marked_dir(dir, settings.force, "reproduce")?;
+    }
     for dir in [&layout.figures, &layout.data] {
-        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+        crate::io::fs::create_dir_all(dir)?;
     }
     let resolution = Resolution::new(settings.quick);
     let mut out = ReproduceOutput::default();
@@ -359,7 +365,7 @@ pub(crate) fn write_md_pairs(path: &Path, what: &str, md: &[RecordedPair]) -> an
         })
         .collect();
     crate::study::model::write_csv(
-        path,
+        Some(path),
         &header(&[
             what,
             "f_md, f_md_error: measured F_AB (T_0/r, one standard error, block averaging); f_per_t, f_per_t_error: F_AB T_0/T_s, beside the theory at T = T_0",

@@ -226,7 +226,7 @@ fn write(
         "sources: ssw12-sim, ssw12-theory (the paper), normal, frames, axis (our theory under each geometry rule, docs/theory.md 6.5, at T_0), md (our MD, data/validation/geometry-0.24/square-<point>, block standard errors, in T_0/r as measured at T_s)",
     ]);
     let csv = layout.data.join("table1.csv");
-    write_csv(&csv, &h, &columns, &cells)?;
+    write_csv(Some(&csv), &h, &columns, &cells)?;
     out.files.push(csv);
     Ok(())
 }

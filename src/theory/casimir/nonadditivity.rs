@@ -14,7 +14,7 @@ use crate::geometry::chords::Axis;
 use crate::geometry::{Configuration, Intruder};
 
 /// The pair force of the target with one partner alone (T_0/r, Cartesian, on the target).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PairContribution {
     /// The partner's name.
     pub partner: String,
@@ -23,7 +23,7 @@ pub struct PairContribution {
 }
 
 /// Full force against the sum of the pair forces, for one target intruder.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Nonadditivity {
     /// The target's name.
     pub target: String,
