@@ -20,7 +20,7 @@ use grancasimir::study::{field, phase};
 use grancasimir::theory::casimir::{self, IntruderForce, PressureTable};
 use grancasimir::theory::maps::phase::{InterfacePoint, Plane};
 use grancasimir::theory::{
-    DrivenFluid, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,
+    DrivenFluid, EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,
     TransportModel,
 };
 use grancasimir::{Configuration, Error, Intruder, StatePoint};
@@ -213,7 +213,8 @@ impl PyStatePoint {
 /// The model switches of the theory (docs/theory.md section 9), with the command line's defaults.
 ///
 /// Model(model="full", normalisation="physical", subtract_equilibrium=True, kick_t_noise=False,
-///       mean_free_path="mean-speed", transport="elastic-enskog", sonine=False, geometry="normal")
+///       mean_free_path="mean-speed", transport="elastic-enskog", sonine=False, geometry="normal",
+///       eos="henderson")
 ///
 /// * model: "full" (g_ex(k), default) or "small-k" (only G2/k^2);
 /// * normalisation: "physical" (d^2k/(2 pi)^2, default) or "literal" (Eq. (2) as printed, pi^2 times larger);
@@ -222,6 +223,7 @@ impl PyStatePoint {
 /// * mean_free_path: "mean-speed" (default) or "thermal-speed", in the cutoff r* = max(2r, l);
 /// * transport: "elastic-enskog" (the only set);
 /// * sonine: the Sonine correction of the cooling rate (default False; `--sonine`);
+/// * eos: the equation of state, "henderson" (default, SSW12's) or "luding" (docs/theory.md 2.1; `--eos`);
 /// * geometry: how pressure becomes a force on several intruders (docs/theory.md 6.5): "normal" (default,
 ///   pressure along each surface normal), "frames" (SSW12's chords averaged over orientations) or "axis"
 ///   (SSW12's chords along x and y: the paper's Eq. (2) and every reference value of section 7).
@@ -236,7 +238,7 @@ impl PyModel {
     #[new]
     #[pyo3(signature = (model = "full", normalisation = "physical", subtract_equilibrium = true,
         kick_t_noise = false, mean_free_path = "mean-speed", transport = "elastic-enskog", sonine = false,
-        geometry = "normal"))]
+        geometry = "normal", eos = "henderson"))]
     fn new(
         model: &str,
         normalisation: &str,
@@ -246,6 +248,7 @@ impl PyModel {
         transport: &str,
         sonine: bool,
         geometry: &str,
+        eos: &str,
     ) -> PyResult<Self> {
         Ok(PyModel {
             options: ModelOptions {
@@ -257,8 +260,14 @@ impl PyModel {
                 transport: parse_named::<TransportModel>("transport", transport)?,
                 sonine_correction: sonine,
                 geometry: parse_named::<GeometryRule>("geometry", geometry)?,
+                equation_of_state: parse_named::<EquationOfStateModel>("eos", eos)?,
             },
         })
+    }
+    /// Equation of state: "henderson" (default) or "luding" (docs/theory.md 2.1).
+    #[getter]
+    fn eos(&self) -> String {
+        self.options.equation_of_state.name().to_string()
     }
     /// k dependence of the integrand: "full" or "small-k".
     #[getter]
@@ -316,7 +325,7 @@ impl PyModel {
     fn __repr__(&self) -> String {
         format!(
             "Model(model={:?}, normalisation={:?}, subtract_equilibrium={}, kick_t_noise={}, \
-             mean_free_path={:?}, transport={:?}, sonine={}, geometry={:?})",
+             mean_free_path={:?}, transport={:?}, sonine={}, geometry={:?}, eos={:?})",
             self.model(),
             self.normalisation(),
             py_bool(self.options.subtract_equilibrium),
@@ -324,7 +333,8 @@ impl PyModel {
             self.mean_free_path(),
             self.transport(),
             py_bool(self.options.sonine_correction),
-            self.geometry()
+            self.geometry(),
+            self.eos()
         )
     }
 }

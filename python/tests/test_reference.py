@@ -46,3 +46,13 @@ def test_sign_change_and_small_k_values():
     assert abs(phi_c - 0.551) <= 5e-4
     small_k = gc.Model(model="small-k", geometry="axis")
     assert math.isclose(gc.pair_force(pair, 0.66, 0.8, model=small_k), -0.03549, rel_tol=REFERENCE_RELATIVE)
+
+
+def test_luding_equation_of_state():
+    # docs/theory.md section 2.1: Luding's Z at phi = 0.659734 and the reference pair at 0.66 (tests/it/theory.rs).
+    luding = gc.Model(eos="luding")
+    assert luding.eos == "luding" and gc.Model().eos == "henderson"
+    pair = gc.Configuration.reference_pair()
+    assert math.isclose(gc.pair_force(pair, 0.66, 0.8, model=luding), -0.0057222, rel_tol=REFERENCE_RELATIVE)
+    z = gc.state(0.659734, 0.8, model=luding)["compressibility_factor"]
+    assert math.isclose(z, 8.88609, abs_tol=1e-5)

@@ -4,7 +4,9 @@
 use crate::study::model::{ModelOverrides, ModelSwitches};
 use crate::study::progress::Progress;
 use crate::study::state::FluidSettings;
-use crate::theory::{GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel};
+use crate::theory::{
+    EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -33,6 +35,10 @@ pub struct ModelSwitchFlags {
     /// averaged over every orientation) or axis (SSW12's chords along x and y only; docs/theory.md 6.5).
     #[arg(long, value_enum)]
     pub geometry: Option<GeometryRule>,
+    /// Equation of state: henderson (default, SSW12's) or luding (accurate to 0.3 % up to phi = 0.66;
+    /// docs/theory.md 2.1).
+    #[arg(long, value_enum)]
+    pub eos: Option<EquationOfStateModel>,
 }
 
 impl ModelSwitchFlags {
@@ -45,6 +51,7 @@ impl ModelSwitchFlags {
             kick_t_noise: self.kick_t_noise,
             mean_free_path: self.mean_free_path,
             geometry: self.geometry,
+            eos: self.eos,
         }
     }
 }
@@ -109,6 +116,10 @@ pub struct FluidFlags {
     /// Apply the Sonine correction (1 + 3 a_2/16) to the cooling rate (default off).
     #[arg(long)]
     pub sonine: bool,
+    /// Equation of state: henderson (default, SSW12's) or luding (accurate to 0.3 % up to phi = 0.66;
+    /// docs/theory.md 2.1).
+    #[arg(long, value_enum)]
+    pub eos: Option<EquationOfStateModel>,
 }
 
 impl FluidFlags {
@@ -124,6 +135,7 @@ impl FluidFlags {
             mean_free_path: self.mean_free_path,
             transport: self.transport,
             sonine: self.sonine,
+            eos: self.eos,
         }
     }
 }

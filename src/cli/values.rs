@@ -3,7 +3,9 @@
 //! those the flags have always shown (the names are the kebab-case of the TOML files, `study::parse::Named`).
 
 use crate::theory::maps::phase::Plane;
-use crate::theory::{GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel};
+use crate::theory::{
+    EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel,
+};
 use clap::builder::PossibleValue;
 
 /// `impl clap::ValueEnum` for a library enum: each variant with its name and help line.
@@ -45,6 +47,14 @@ value_enum!(MeanFreePath {
 value_enum!(TransportModel {
     TransportModel::ElasticEnskog => "elastic-enskog":
         "Elastic 2D Enskog, first Sonine approximation (default)",
+});
+
+value_enum!(EquationOfStateModel {
+    EquationOfStateModel::Henderson => "henderson":
+        "Henderson's contact value and Z = (1 + phi^2/8)/(1 - phi)^2 (default; SSW12's)",
+    EquationOfStateModel::Luding => "luding":
+        "Luding's fluid branch: Henderson's chi less phi^3/(128 (1 - phi)^4); within 0.3 % of the MD pressures up to \
+         phi = 0.66",
 });
 
 value_enum!(GeometryRule {

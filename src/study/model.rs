@@ -5,7 +5,8 @@
 use crate::config::{ConfigFile, StateOverrides};
 use crate::theory::casimir::PressureTable;
 use crate::theory::{
-    DrivenFluid, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,
+    DrivenFluid, EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, ModelOptions,
+    Normalisation,
 };
 use crate::{Configuration, Error, StatePoint};
 use anyhow::Context;
@@ -32,6 +33,8 @@ pub struct ModelSwitches {
     pub mean_free_path: Option<MeanFreePath>,
     /// Geometry rule of the force (docs/theory.md 6.5).
     pub geometry: Option<GeometryRule>,
+    /// Equation of state (docs/theory.md 2.1).
+    pub eos: Option<EquationOfStateModel>,
 }
 
 impl ModelSwitches {
@@ -55,6 +58,9 @@ impl ModelSwitches {
         if let Some(geometry) = self.geometry {
             options.geometry = geometry;
         }
+        if let Some(eos) = self.eos {
+            options.equation_of_state = eos;
+        }
         options
     }
 
@@ -72,6 +78,7 @@ impl ModelSwitches {
             kick_t_noise: options.kick_temperature_noise,
             mean_free_path: Some(options.mean_free_path),
             geometry: Some(options.geometry),
+            eos: Some(options.equation_of_state),
         }
     }
 }

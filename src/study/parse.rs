@@ -3,7 +3,9 @@
 //! it with the same message.
 
 use crate::theory::maps::phase::{Parameter, Plane};
-use crate::theory::{GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel};
+use crate::theory::{
+    EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel,
+};
 
 /// A grid of `nx` x `ny` nodes, written `NXxNY` (e.g. `60x60`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -174,6 +176,10 @@ named!(GeometryRule {
     GeometryRule::Frames => "frames",
     GeometryRule::Axis => "axis",
 });
+named!(EquationOfStateModel {
+    EquationOfStateModel::Henderson => "henderson",
+    EquationOfStateModel::Luding => "luding",
+});
 named!(Plane {
     Plane::PhiD => "phi-d",
     Plane::PhiAlpha => "phi-alpha",
@@ -200,6 +206,7 @@ mod tests {
         round_trip::<MeanFreePath>();
         round_trip::<TransportModel>();
         round_trip::<GeometryRule>();
+        round_trip::<EquationOfStateModel>();
         round_trip::<Plane>();
     }
 }

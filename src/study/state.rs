@@ -3,7 +3,9 @@
 
 use crate::config::{ConfigFile, StateOverrides};
 use crate::state_point::StatePoint;
-use crate::theory::{DrivenFluid, MeanFreePath, ModelOptions, TransportModel};
+use crate::theory::{
+    DrivenFluid, EquationOfStateModel, MeanFreePath, ModelOptions, TransportModel,
+};
 use anyhow::Context;
 use std::path::PathBuf;
 
@@ -32,6 +34,8 @@ pub struct FluidSettings {
     pub transport: Option<TransportModel>,
     /// Apply the Sonine correction (1 + 3 a_2/16) to the cooling rate (default off).
     pub sonine: bool,
+    /// Equation of state (docs/theory.md section 2.1).
+    pub eos: Option<EquationOfStateModel>,
 }
 
 impl FluidSettings {
@@ -57,6 +61,9 @@ impl FluidSettings {
         }
         if self.sonine {
             options.sonine_correction = true;
+        }
+        if let Some(eos) = self.eos {
+            options.equation_of_state = eos;
         }
         options
     }
@@ -117,7 +124,7 @@ pub fn format_table(fluid: &DrivenFluid) -> String {
         ("packing fraction", "phi", t.packing_fraction, "-"),
         ("restitution", "alpha", t.restitution, "-"),
         ("number density", "n", t.number_density, "1/r^2"),
-        ("contact value (Henderson)", "chi", t.contact_value, "-"),
+        ("contact value (of the EOS)", "chi", t.contact_value, "-"),
         (
             "density exponent of omega",
             "g_n",

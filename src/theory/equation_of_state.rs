@@ -2,6 +2,7 @@
 //! (docs/theory.md sections 2 and 5.1). The pressure is `p = T f(n)` with `f(n) = n Z(phi)`.
 
 use crate::state_point::{contact_value, contact_value_derivative};
+use crate::theory::options::EquationOfStateModel;
 use std::f64::consts::PI;
 
 /// Compressibility factor `Z(phi) = (1 + phi^2/8)/(1 - phi)^2` (docs/theory.md section 2), dimensionless.
@@ -40,22 +41,43 @@ pub struct EquationOfState {
     pub first_derivative: f64,
     /// `f'' = pi r^2 (2 Z' + phi Z'')` (area).
     pub second_derivative: f64,
-    /// Henderson contact value `chi` (dimensionless).
+    /// Contact value `chi` of the equation of state (dimensionless).
     pub contact_value: f64,
     /// `g_n = 1 + phi chi'/chi` (dimensionless).
     pub collision_density_exponent: f64,
 }
 
 impl EquationOfState {
-    /// Evaluate at packing fraction `phi` for disks of radius `disk_radius` (docs/theory.md section 5.1).
+    /// Evaluate Henderson's equation of state at packing fraction `phi` for disks of radius `disk_radius`
+    /// (docs/theory.md section 5.1).
     pub fn new(packing_fraction: f64, disk_radius: f64) -> Self {
+        Self::of_model(
+            packing_fraction,
+            disk_radius,
+            EquationOfStateModel::Henderson,
+        )
+    }
+
+    /// Evaluate the equation of state `model` (docs/theory.md section 2.1). Luding's subtracts `c(phi)` from
+    /// Henderson's `chi`, so that `Z = 1 + 2 phi chi` loses `2 phi c`, `Z'` loses `2 c + 2 phi c'` and `Z''` loses
+    /// `4 c' + 2 phi c''`; Henderson's closed forms are kept as they are.
+    pub fn of_model(packing_fraction: f64, disk_radius: f64, model: EquationOfStateModel) -> Self {
         let phi = packing_fraction;
         let disk_area = PI * disk_radius * disk_radius;
         let n = phi / disk_area;
-        let z = compressibility_factor(phi);
-        let z1 = compressibility_factor_derivative(phi);
-        let z2 = compressibility_factor_second_derivative(phi);
-        let chi = contact_value(phi);
+        let mut z = compressibility_factor(phi);
+        let mut z1 = compressibility_factor_derivative(phi);
+        let mut z2 = compressibility_factor_second_derivative(phi);
+        let mut chi = contact_value(phi);
+        let mut chi1 = contact_value_derivative(phi);
+        if model != EquationOfStateModel::Henderson {
+            let [c, c1, c2] = model.contact_correction(phi);
+            z -= 2.0 * phi * c;
+            z1 -= 2.0 * c + 2.0 * phi * c1;
+            z2 -= 4.0 * c1 + 2.0 * phi * c2;
+            chi -= c;
+            chi1 -= c1;
+        }
         EquationOfState {
             packing_fraction: phi,
             number_density: n,
@@ -64,7 +86,7 @@ impl EquationOfState {
             first_derivative: z + phi * z1,
             second_derivative: disk_area * (2.0 * z1 + phi * z2),
             contact_value: chi,
-            collision_density_exponent: 1.0 + phi * contact_value_derivative(phi) / chi,
+            collision_density_exponent: 1.0 + phi * chi1 / chi,
         }
     }
 
@@ -91,6 +113,75 @@ mod tests {
             let z = compressibility_factor(phi);
             assert!((z - (1.0 + 2.0 * phi * contact_value(phi))).abs() < 1e-13 * z);
         }
+    }
+
+    /// The engine's elastic pressures Z = P A/(N T) (no intruders, L = 200 r, long runs over two to four seeds;
+    /// docs/theory.md section 2.1) and the 0.3 % the accurate equation of state must meet.
+    const ENGINE_PRESSURES: [(f64, f64); 2] = [(0.235619, 1.72356), (0.659734, 8.86733)];
+    const ENGINE_PRESSURE_TOLERANCE: f64 = 3e-3;
+
+    #[test]
+    fn luding_meets_the_engine_pressures_and_henderson_misses_at_high_density() {
+        // Luding's values to the digits docs/theory.md section 2.1 quotes (closed form, 1e-5 absolute).
+        for ((phi, expected), (_, md)) in [(0.235619, 1.72325), (0.659734, 8.88609)]
+            .into_iter()
+            .zip(ENGINE_PRESSURES)
+        {
+            let z = EquationOfState::of_model(phi, 1.0, EquationOfStateModel::Luding)
+                .compressibility_factor;
+            assert!((z - expected).abs() < 1e-5, "Z_L({phi}) = {z}");
+            assert!(
+                (z / md - 1.0).abs() < ENGINE_PRESSURE_TOLERANCE,
+                "Z_L({phi}) = {z} against {md}"
+            );
+        }
+        let henderson = EquationOfState::new(0.659734, 1.0).compressibility_factor;
+        assert!((henderson - 9.10690).abs() < 1e-5, "{henderson}");
+        assert!(
+            henderson / ENGINE_PRESSURES[1].1 - 1.0 > 0.02,
+            "Henderson is 2.7 % high at 0.66"
+        );
+    }
+
+    #[test]
+    fn luding_is_consistent_with_its_contact_value_and_its_derivatives() {
+        let luding = EquationOfStateModel::Luding;
+        for &phi in &[0.05, 0.24, 0.4, 0.57, 0.66, 0.7] {
+            let eos = EquationOfState::of_model(phi, 1.0, luding);
+            let chi = luding.contact_value(phi);
+            assert!((eos.contact_value - chi).abs() < 1e-14 * chi);
+            let z = eos.compressibility_factor;
+            assert!(
+                (z - (1.0 + 2.0 * phi * chi)).abs() < 1e-13 * z,
+                "Z = 1 + 2 phi chi at {phi}"
+            );
+            let area = PI;
+            let n = phi / area;
+            let at = |n: f64| EquationOfState::of_model(n * area, 1.0, luding);
+            let h = 1e-5 * n;
+            let fd1 = (at(n + h).pressure_over_temperature - at(n - h).pressure_over_temperature)
+                / (2.0 * h);
+            let fd2 = (at(n + h).first_derivative - at(n - h).first_derivative) / (2.0 * h);
+            assert!(
+                (fd1 / eos.first_derivative - 1.0).abs() < FINITE_DIFFERENCE_TOLERANCE,
+                "f' at {phi}"
+            );
+            assert!(
+                (fd2 / eos.second_derivative - 1.0).abs() < FINITE_DIFFERENCE_TOLERANCE,
+                "f'' at {phi}"
+            );
+            let dchi = (luding.contact_value(phi + 1e-6) - luding.contact_value(phi - 1e-6)) / 2e-6;
+            let g_n = 1.0 + phi * dchi / chi;
+            assert!(
+                (g_n - eos.collision_density_exponent).abs() < 1e-7,
+                "g_n at {phi}"
+            );
+        }
+        // Henderson through of_model is bitwise the closed forms.
+        assert_eq!(
+            EquationOfState::of_model(0.66, 1.0, EquationOfStateModel::Henderson),
+            EquationOfState::new(0.66, 1.0)
+        );
     }
 
     #[test]

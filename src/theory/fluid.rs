@@ -8,7 +8,7 @@ use crate::state_point::{Driving, StatePoint};
 use crate::theory::equation_of_state::EquationOfState;
 use crate::theory::hydrodynamics::LinearHydrodynamics;
 pub use crate::theory::hydrodynamics::StructureFactors;
-use crate::theory::options::{MeanFreePath, ModelOptions};
+use crate::theory::options::{EquationOfStateModel, MeanFreePath, ModelOptions};
 use crate::theory::transport::{Transport, TransportCoefficients};
 use std::f64::consts::PI;
 
@@ -159,7 +159,11 @@ impl DrivenFluid {
         let phi = point.packing_fraction();
         let r = point.disk_radius();
         let m = point.disk_mass();
-        let eos = EquationOfState::new(phi, r);
+        let eos = EquationOfState::of_model(phi, r, options.equation_of_state);
+        // Section 2.1: the collision frequency is proportional to chi, so with another equation of state than
+        // Henderson's (the state point's) omega scales by chi/chi_H and, at given xi, T_0 by (chi_H/chi)^(2/3).
+        let henderson = options.equation_of_state == EquationOfStateModel::Henderson;
+        let chi_ratio = eos.contact_value / point.contact_value();
         let n = eos.number_density;
         // Section 2: the Sonine factor multiplies the cooling rate; with xi given, T_0 scales as factor^{-2/3}.
         let sonine_factor = if options.sonine_correction {
@@ -168,10 +172,19 @@ impl DrivenFluid {
             1.0
         };
         let temperature = match point.driving() {
-            Driving::Strength(_) => point.mean_field_temperature() * sonine_factor.powf(-2.0 / 3.0),
+            Driving::Strength(_) if henderson => {
+                point.mean_field_temperature() * sonine_factor.powf(-2.0 / 3.0)
+            }
+            Driving::Strength(_) => {
+                point.mean_field_temperature() * (sonine_factor * chi_ratio).powf(-2.0 / 3.0)
+            }
             Driving::Temperature(t) => t,
         };
-        let omega = point.enskog_collision_frequency(temperature);
+        let omega = if henderson {
+            point.enskog_collision_frequency(temperature)
+        } else {
+            point.enskog_collision_frequency(temperature) * chi_ratio
+        };
         let cooling_rate = point.cooling_prefactor() * omega * sonine_factor;
         // Section 2: mean free path and cutoff r* = max(2r, l).
         let mean_free_path = match options.mean_free_path {
@@ -180,7 +193,13 @@ impl DrivenFluid {
         };
         let cutoff_length = mean_free_path.max(2.0 * r);
         // Section 3.2, with the sensitivity factors.
-        let mut transport = options.transport.coefficients(phi, temperature, r, m);
+        let mut transport = if henderson {
+            options.transport.coefficients(phi, temperature, r, m)
+        } else {
+            options
+                .transport
+                .with_contact_value(phi, eos.contact_value, temperature, r, m)
+        };
         transport.kinematic_viscosity *= scaling.kinematic_viscosity;
         transport.longitudinal_viscosity *= scaling.longitudinal_viscosity;
         transport.thermal_diffusivity *= scaling.thermal_diffusivity;
@@ -375,8 +394,16 @@ impl DrivenFluid {
 /// # Errors
 /// [`Error::Numerical`] if the root is not bracketed in `[0.3, 0.7]` (cannot happen for this EOS).
 pub fn critical_packing_fraction() -> Result<f64> {
+    critical_packing_fraction_of(EquationOfStateModel::Henderson)
+}
+
+/// As [`critical_packing_fraction`] for the equation of state `model`: 0.5707 (Henderson), 0.5958 (Luding).
+///
+/// # Errors
+/// [`Error::Numerical`] if the root is not bracketed in `[0.3, 0.7]`.
+pub fn critical_packing_fraction_of(model: EquationOfStateModel) -> Result<f64> {
     brent(
-        |phi| EquationOfState::new(phi, 1.0).slaved_bracket(),
+        |phi| EquationOfState::of_model(phi, 1.0, model).slaved_bracket(),
         0.3,
         0.7,
         1e-13,

@@ -10,9 +10,11 @@ pub mod options;
 pub mod transport;
 
 pub use fluid::{
-    critical_packing_fraction, DrivenFluid, StateTable, StructureFactors, TransportScaling,
+    critical_packing_fraction, critical_packing_fraction_of, DrivenFluid, StateTable,
+    StructureFactors, TransportScaling,
 };
 pub use options::{
-    GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation, TransportModel,
+    EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,
+    TransportModel,
 };
 pub use transport::{ElasticEnskog, Transport, TransportCoefficients};

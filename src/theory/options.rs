@@ -37,6 +37,59 @@ pub enum MeanFreePath {
     ThermalSpeed,
 }
 
+/// The hard-disk fluid equation of state behind `Z`, `f'`, `f''`, the collision frequency and the transport
+/// coefficients (docs/theory.md section 2.1): every one of them follows from the contact value `chi`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EquationOfStateModel {
+    /// Henderson's `chi = (1 - 7 phi/16)/(1 - phi)^2`, `Z = (1 + phi^2/8)/(1 - phi)^2` (default; SSW12's).
+    #[default]
+    Henderson,
+    /// Luding's fluid branch (PRE 63, 042201, 2001): Henderson's `chi` less `phi^3/(128 (1 - phi)^4)`; within
+    /// 0.3 % of the engine's elastic pressures up to phi = 0.66 (docs/theory.md section 2.1).
+    Luding,
+}
+
+impl EquationOfStateModel {
+    /// The name used in TOML and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            EquationOfStateModel::Henderson => "henderson",
+            EquationOfStateModel::Luding => "luding",
+        }
+    }
+
+    /// Luding's correction `c(phi) = phi^3/(128 (1 - phi)^4)` to Henderson's contact value and its first two
+    /// derivatives (zero for Henderson): `chi = chi_H - c`.
+    pub fn contact_correction(self, packing_fraction: f64) -> [f64; 3] {
+        match self {
+            EquationOfStateModel::Henderson => [0.0; 3],
+            EquationOfStateModel::Luding => {
+                let phi = packing_fraction;
+                let u = 1.0 - phi;
+                let c = phi.powi(3) / (128.0 * u.powi(4));
+                let c1 = (3.0 * phi * phi / u.powi(4) + 4.0 * phi.powi(3) / u.powi(5)) / 128.0;
+                let c2 = (6.0 * phi / u.powi(4)
+                    + 24.0 * phi * phi / u.powi(5)
+                    + 20.0 * phi.powi(3) / u.powi(6))
+                    / 128.0;
+                [c, c1, c2]
+            }
+        }
+    }
+
+    /// The contact value `chi(phi)` of this equation of state (dimensionless).
+    pub fn contact_value(self, packing_fraction: f64) -> f64 {
+        let henderson = crate::state_point::contact_value(packing_fraction);
+        match self {
+            EquationOfStateModel::Henderson => henderson,
+            EquationOfStateModel::Luding => {
+                henderson - self.contact_correction(packing_fraction)[0]
+            }
+        }
+    }
+}
+
 /// Transport-coefficient set (docs/theory.md section 3); more sets can be added behind this enum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -102,6 +155,9 @@ pub struct ModelOptions {
     pub sonine_correction: bool,
     /// Geometry rule of the force on several intruders: `normal` (default), `frames` or `axis` (section 6.5).
     pub geometry: GeometryRule,
+    /// Equation of state (`eos` in TOML): `henderson` (default) or `luding` (section 2.1).
+    #[serde(rename = "eos")]
+    pub equation_of_state: EquationOfStateModel,
 }
 
 impl Default for ModelOptions {
@@ -115,6 +171,7 @@ impl Default for ModelOptions {
             transport: TransportModel::ElasticEnskog,
             sonine_correction: false,
             geometry: GeometryRule::Normal,
+            equation_of_state: EquationOfStateModel::Henderson,
         }
     }
 }
@@ -124,7 +181,7 @@ impl ModelOptions {
     pub fn describe(&self) -> String {
         format!(
             "model={:?} normalisation={:?} subtract_equilibrium={} kick_t_noise={} mean_free_path={:?} \
-             transport={:?} sonine_correction={} geometry={}",
+             transport={:?} sonine_correction={} geometry={} eos={}",
             self.k_dependence,
             self.normalisation,
             self.subtract_equilibrium,
@@ -132,7 +189,8 @@ impl ModelOptions {
             self.mean_free_path,
             self.transport,
             self.sonine_correction,
-            self.geometry.name()
+            self.geometry.name(),
+            self.equation_of_state.name()
         )
     }
 }

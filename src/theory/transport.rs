@@ -44,9 +44,16 @@ pub struct ElasticEnskog;
 
 impl TransportCoefficients for ElasticEnskog {
     fn coefficients(&self, phi: f64, t: f64, r: f64, m: f64) -> Transport {
+        self.with_contact_value(phi, contact_value(phi), t, r, m)
+    }
+}
+
+impl ElasticEnskog {
+    /// The coefficients with the contact value `chi` of a chosen equation of state (docs/theory.md section 2.1)
+    /// in place of Henderson's.
+    pub fn with_contact_value(&self, phi: f64, chi: f64, t: f64, r: f64, m: f64) -> Transport {
         let sigma = 2.0 * r;
         let n = phi / (PI * r * r);
-        let chi = contact_value(phi);
         let eta0 = (m * t / PI).sqrt() / (2.0 * sigma);
         let eta = eta0 * (1.0 / chi + 2.0 * phi + (1.0 + 8.0 / PI) * phi * phi * chi);
         let kappa = eta0 * (16.0 / PI) * phi * phi * chi;
@@ -59,6 +66,15 @@ impl TransportCoefficients for ElasticEnskog {
             kinematic_viscosity: eta / (m * n),
             longitudinal_viscosity: (eta + kappa) / (m * n),
             thermal_diffusivity: lambda / n,
+        }
+    }
+}
+
+impl TransportModel {
+    /// The coefficients of this set with the contact value `chi` of the chosen equation of state.
+    pub fn with_contact_value(&self, phi: f64, chi: f64, t: f64, r: f64, m: f64) -> Transport {
+        match self {
+            TransportModel::ElasticEnskog => ElasticEnskog.with_contact_value(phi, chi, t, r, m),
         }
     }
 }

@@ -259,6 +259,66 @@ fn critical_packing_fraction_is_0_5707() {
     assert!((phi_star - 0.5707).abs() < 1e-4, "phi* = {phi_star}");
 }
 
+/// The equation-of-state switch (docs/theory.md sections 2.1 and 9.12): Luding's phi* and the reference pair at
+/// phi = 0.66 under both covariant and axis rules; Henderson stays the default.
+#[test]
+fn luding_equation_of_state_moves_phi_star_and_the_reference_force() {
+    use crate::common::run_cli;
+    use grancasimir::theory::{critical_packing_fraction_of, EquationOfStateModel};
+    let phi_star = critical_packing_fraction_of(EquationOfStateModel::Luding).unwrap();
+    assert!((phi_star - 0.5958).abs() < 1e-4, "phi* = {phi_star}");
+    assert_eq!(
+        ModelOptions::default().equation_of_state,
+        EquationOfStateModel::Henderson
+    );
+    let pair = |eos: &str, rule: &str| -> f64 {
+        let out = run_cli(&[
+            "force",
+            "data/configs/reference.toml",
+            "--eos",
+            eos,
+            "--geometry",
+            rule,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout).to_string();
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("pair force F_AB = "))
+            .unwrap();
+        line["pair force F_AB = ".len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    // Quadrature and interpolation tolerance of the reference values (docs/theory.md section 7).
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-3;
+    assert!(
+        close(pair("luding", "normal"), -0.0057222),
+        "{}",
+        pair("luding", "normal")
+    );
+    assert!(
+        close(pair("luding", "axis"), -0.0101355),
+        "{}",
+        pair("luding", "axis")
+    );
+    assert!(close(pair("henderson", "axis"), -0.0385252));
+    // The state table follows the chosen chi: Z at phi = 0.659734 is Luding's 8.88609.
+    let state = run_cli(&[
+        "state", "--phi", "0.659734", "--eos", "luding", "--format", "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_slice(&state.stdout).unwrap();
+    let z = json["compressibility_factor"].as_f64().unwrap();
+    assert!((z - 8.88609).abs() < 1e-5, "{json}");
+}
+
 #[test]
 fn closed_forms_match_lyapunov_solver() {
     let mut worst = 0.0_f64;
