@@ -75,11 +75,10 @@ fn recorded_points(root: &Path) -> Vec<(PathBuf, ValidationPlan, PointOutcome)> 
     let mut folders = Vec::new();
     let mut stack = vec![(root.to_path_buf(), 0)];
     while let Some((dir, depth)) = stack.pop() {
-        let Ok(entries) = std::fs::read_dir(&dir) else {
+        let Ok(entries) = crate::io::fs::read_dir(&dir) else {
             continue;
         };
-        for e in entries.flatten() {
-            let path = e.path();
+        for path in entries {
             if path.is_dir() {
                 if path.join("plan.toml").is_file() && path.join("points").is_dir() {
                     folders.push(path.clone());

@@ -198,7 +198,7 @@ struct RunSettings {
 /// A folder without `run.json` or interval log, or a log whose columns do not match the intruders.
 pub fn md_folder_points(dir: &Path) -> Result<Vec<ForcePoint>> {
     let run_path = dir.join("run.json");
-    let text = std::fs::read_to_string(&run_path).map_err(|e| Error::io(&run_path, e))?;
+    let text = crate::io::fs::read_to_string(&run_path)?;
     let run: RunSettings = serde_json::from_str(&text).map_err(|e| Error::Config {
         path: run_path.clone(),
         message: e.to_string(),

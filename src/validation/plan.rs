@@ -159,7 +159,7 @@ impl ValidationPlan {
     /// # Errors
     /// Unreadable file, malformed TOML, or an unknown key (named in the message).
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::fs::read_to_string(path)?;
         toml::from_str(&text).map_err(|e| Error::Config {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),

@@ -3,8 +3,8 @@
 
 use super::{row, Layout, ReproduceOutput, Resolution};
 use crate::theory::casimir::sign_change_packing_fraction;
-use crate::theory::maps::curves::paper_options;
-use crate::theory::{KDependence, ModelOptions};
+use crate::theory::maps::curves::{paper_options, MODEL_VARIANTS};
+use crate::theory::ModelOptions;
 use crate::Configuration;
 
 /// The transitions: two summary statements (no files).
@@ -24,15 +24,7 @@ pub(crate) fn transitions(
                 |v| format!("{v:.4}"),
             )
     };
-    let full = paper_options();
-    let small_k = ModelOptions {
-        k_dependence: KDependence::SmallK,
-        ..full
-    };
-    let kick = ModelOptions {
-        kick_temperature_noise: true,
-        ..full
-    };
+    let [full, small_k, kick] = MODEL_VARIANTS.map(|v| v.apply(paper_options()));
     out.summary.push(row(
         "phi_c of the reference pair (D_AB = 30, alpha = 0.8)",
         "~0.57 (simulation)",

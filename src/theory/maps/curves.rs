@@ -74,6 +74,52 @@ pub fn force_against_packing_fraction(
         .collect()
 }
 
+/// A theory variant put against the MD and drawn beside the reference curve: the model switches of a base
+/// with at most one change. [`MODEL_VARIANTS`] is the one list of them (the validation report, Fig. 1b and
+/// the phi_c summary all take theirs from it); each place words its labels itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelVariant {
+    /// The base switches unchanged.
+    Full,
+    /// The leading small-k model `G2/k^2` (docs/theory.md section 6.4).
+    SmallK,
+    /// The kick-T noise of the temperature equation switched on (section 9, variant L1-A).
+    KickTemperatureNoise,
+}
+
+/// The theory variants compared with the MD, in order (the first is the base model).
+pub const MODEL_VARIANTS: [ModelVariant; 3] = [
+    ModelVariant::Full,
+    ModelVariant::SmallK,
+    ModelVariant::KickTemperatureNoise,
+];
+
+impl ModelVariant {
+    /// Key in CSV column names (`theory_<key>_ts`).
+    pub fn key(self) -> &'static str {
+        match self {
+            ModelVariant::Full => "full",
+            ModelVariant::SmallK => "small_k",
+            ModelVariant::KickTemperatureNoise => "kick_t",
+        }
+    }
+
+    /// The switches of this variant of `base`.
+    pub fn apply(self, base: ModelOptions) -> ModelOptions {
+        match self {
+            ModelVariant::Full => base,
+            ModelVariant::SmallK => ModelOptions {
+                k_dependence: crate::theory::KDependence::SmallK,
+                ..base
+            },
+            ModelVariant::KickTemperatureNoise => ModelOptions {
+                kick_temperature_noise: true,
+                ..base
+            },
+        }
+    }
+}
+
 /// The model of SSW12's own figures: the default switches with the `axis` geometry rule, the paper's chord
 /// construction (docs/theory.md section 6.5), with which every reference value of section 7 was computed.
 pub fn paper_options() -> ModelOptions {
@@ -96,14 +142,8 @@ pub fn figure_1b_curves(packing_fractions: &[f64]) -> Result<Vec<LabelledCurve>>
         geometry,
         ..default
     };
-    let small_k = ModelOptions {
-        k_dependence: crate::theory::KDependence::SmallK,
-        ..default
-    };
-    let kick = ModelOptions {
-        kick_temperature_noise: true,
-        ..default
-    };
+    let small_k = ModelVariant::SmallK.apply(default);
+    let kick = ModelVariant::KickTemperatureNoise.apply(default);
     let cases: [(&str, ModelOptions, f64, f64, bool); 9] = [
         (
             "reference: D_AB = 30 r, alpha = 0.8",
