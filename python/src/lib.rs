@@ -61,7 +61,8 @@ fn any_err(e: anyhow::Error) -> PyErr {
     }
 }
 
-/// A value of one of the MD enums (which still derive clap's `ValueEnum`), by the name the command line uses.
+/// A value of one of the MD enums, by the name the command line uses (their `clap::ValueEnum` implementations live in
+/// the command line, `cli/values.rs`).
 fn parse_enum<T: clap::ValueEnum>(name: &str, value: &str) -> PyResult<T> {
     T::from_str(value, false).map_err(|_| {
         let names: Vec<String> = T::value_variants()

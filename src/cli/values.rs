@@ -1,11 +1,15 @@
-//! clap's view of the library's enums: the `ValueEnum` implementations of the theory's model switches and of the
-//! phase plane, kept in the command line so that `theory` derives nothing from clap. Names and help texts are
+//! clap's view of the library's enums: the `ValueEnum` implementations of the theory's model switches, the phase
+//! plane, the MD's kick schedule and queue and the validation mode, kept in the command line so that no library
+//! module derives anything from clap. Names and help texts are
 //! those the flags have always shown (the names are the kebab-case of the TOML files, `study::parse::Named`).
 
+use crate::md::scheduler::QueueKind;
+use crate::md::KickSchedule;
 use crate::theory::maps::phase::Plane;
 use crate::theory::{
     EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, Normalisation, TransportModel,
 };
+use crate::validation::Mode;
 use clap::builder::PossibleValue;
 
 /// `impl clap::ValueEnum` for a library enum: each variant with its name and help line.
@@ -23,6 +27,23 @@ macro_rules! value_enum {
         }
     };
 }
+
+value_enum!(KickSchedule {
+    KickSchedule::PerDisk => "per-disk": "Paired per-disk kick events at rate lambda per disk (default)",
+    KickSchedule::Global => "global": "All disks kicked together every dt_k = 1/lambda",
+});
+
+value_enum!(QueueKind {
+    QueueKind::Calendar => "calendar": "Calendar queue (default: measured faster, see data/benchmarks/md.md)",
+    QueueKind::Heap => "heap": "Indexed 4-ary heap (the baseline)",
+});
+
+value_enum!(Mode {
+    Mode::Quick => "quick":
+        "A time budget spread over the points; each point stops early once the sign of its force is resolved at 3 \
+         sigma",
+    Mode::Full => "full": "SSW12's statistics: full_intervals intervals per point, with no time limit",
+});
 
 value_enum!(KDependence {
     KDependence::Full => "full":

@@ -50,17 +50,7 @@ pub use statistics::{block_standard_error, ForceStatistics, SeriesStatistics};
 use crate::error::{Error, Result};
 
 /// How the white-noise driving is realised (see the module docs).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    Default,
-    PartialEq,
-    Eq,
-    serde::Serialize,
-    serde::Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KickSchedule {
     /// Paired per-disk kick events at rate `lambda` per disk.

@@ -464,7 +464,7 @@ mod calendar_tests {
 }
 
 /// Which event queue the engine uses.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum QueueKind {
     /// Calendar queue (default: measured faster, see data/benchmarks/md.md).
