@@ -9,7 +9,7 @@
 //! Units (the library's reduced units): lengths in the small-disk radius r, temperatures in T_0, forces in T_0/r,
 //! 2D pressures in T_0/r^2, wavenumbers in 1/r, MD time in r sqrt(m/T_0).
 
-use grancasimir::cli::md as md_cli;
+use grancasimir::study::md as md_study;
 use grancasimir::config::{ConfigFile, StateOverrides};
 use grancasimir::md::{IntervalRecord, KickSchedule, Simulation};
 use grancasimir::study::model::{ModelOverrides, ModelSwitches, Resolved};
@@ -1478,7 +1478,7 @@ fn output_window(args: &field::FieldSettings, output: &field::FieldOutput) -> [f
 /// KeyboardInterrupt between intervals (the intervals finished are kept).
 #[pyclass(name = "Simulation", module = "grancasimir")]
 struct PySimulation {
-    description: md_cli::RunDescription,
+    description: md_study::RunDescription,
     sim: Simulation,
 }
 
@@ -1547,8 +1547,7 @@ impl PySimulation {
     ) -> PyResult<Self> {
         let schedule: Option<KickSchedule> =
             schedule.map(|s| parse_enum("schedule", s)).transpose()?;
-        let args = md_cli::Args {
-            config: None,
+        let args = md_study::MdOverrides {
             phi,
             alpha,
             intervals,
@@ -1558,13 +1557,8 @@ impl PySimulation {
             kick_rate,
             schedule,
             samples,
-            out: PathBuf::from("md-output"),
-            force: false,
             checkpoint_minutes,
-            resume: None,
             replicas: None,
-            trajectory: None,
-            every: None,
         };
         let config = config.map(|c| c.get().clone_parts());
         py.detach(|| {
@@ -1573,8 +1567,8 @@ impl PySimulation {
                 None => (ConfigFile::default(), None),
             };
             let description =
-                md_cli::describe_from(&file, file.source.as_deref(), geometry, &args)?;
-            let sim = md_cli::start_replica(&description, 0, None)?;
+                md_study::describe_from(&file, file.source.as_deref(), geometry, &args)?;
+            let sim = md_study::start_replica(&description, 0, None)?;
             Ok(PySimulation { description, sim })
         })
         .map_err(any_err)
@@ -1632,7 +1626,7 @@ impl PySimulation {
     /// folder is created; an existing one must be this run's folder (its checkpoint is replaced). Returns the
     /// folder.
     fn save_checkpoint(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
-        py.detach(|| md_cli::save_run_folder(&path, &self.description, &self.sim))
+        py.detach(|| md_study::save_run_folder(&path, &self.description, &self.sim))
             .map_err(any_err)
     }
 
@@ -1642,7 +1636,7 @@ impl PySimulation {
     #[pyo3(signature = (path, replica = 0))]
     fn load_checkpoint(py: Python<'_>, path: PathBuf, replica: usize) -> PyResult<Self> {
         py.detach(|| {
-            let (description, sim) = md_cli::load_run_folder(&path, replica)?;
+            let (description, sim) = md_study::load_run_folder(&path, replica)?;
             Ok(PySimulation { description, sim })
         })
         .map_err(any_err)

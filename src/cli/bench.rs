@@ -1,19 +1,12 @@
-//! `grancasimir bench md`: collisions per CPU-second of the event-driven engine, one thread.
-//!
-//! Systems: the reference system (L = 200, R = 10, two intruders D = 30 apart on y = L/2, alpha = 0.8, one kick
-//! per disk per Enskog collision time, per-disk schedule) at phi = 0.24 and 0.66, then a scaling series at
-//! phi = 0.66 with the same intruder pair and the box side scaled so that N = 1000 ... 100000. Each system is
-//! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
-//! run time from /proc/thread-self/schedstat (in nanoseconds, but the kernel advances it at scheduler ticks, 4 ms
-//! on the project machines: below 1 % of the 0.2-80 s timed spans; else utime + stime from
-//! /proc/thread-self/stat, clock ticks of 1/100 s); on systems without either, wall time. Before the rows, the
-//! dependent-load latency of the machine's memory at five working-set sizes is printed on standard error
-//! ([`memory_latency_profile`]): machines of one kind run the same binary 2-3x apart, and the profile says how
-//! the machine of a row serves the engine's working set (about 0.9 MB at N = 3008, 1.9 MB at N = 8271).
+//! `grancasimir bench md`: collisions per CPU-second of the event-driven engine, one thread (the systems, the
+//! timing and the machine's memory profile: [`crate::study::bench`]).
 
 use crate::md::scheduler::QueueKind;
-use crate::md::{KickSchedule, MdSettings, Simulation};
-use crate::{Configuration, StatePoint};
+use crate::md::{KickSchedule, MdSettings};
+use crate::study::bench::{
+    bar_summary, cpu_model, load_average, median_row, memory_latency_profile, memory_profile_line,
+    systems,
+};
 
 /// Arguments of `grancasimir bench`.
 #[derive(Debug, clap::Args)]
@@ -54,88 +47,6 @@ pub struct Args {
     pub no_memory_profile: bool,
 }
 
-/// CPU seconds used by this thread so far: the scheduler's run time in nanoseconds from
-/// /proc/thread-self/schedstat, else utime + stime from /proc/thread-self/stat (clock ticks of 1/100 s).
-pub fn thread_cpu_seconds() -> Option<f64> {
-    if let Ok(s) = std::fs::read_to_string("/proc/thread-self/schedstat") {
-        if let Some(ns) = s
-            .split_whitespace()
-            .next()
-            .and_then(|v| v.parse::<u64>().ok())
-        {
-            return Some(ns as f64 * 1e-9);
-        }
-    }
-    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
-    // Fields after the command name (which is in parentheses and may contain spaces).
-    let rest = &stat[stat.rfind(')')? + 2..];
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    // utime and stime are fields 14 and 15 of the full line, i.e. 11 and 12 after the state field (index 0).
-    let utime: f64 = fields.get(11)?.parse().ok()?;
-    let stime: f64 = fields.get(12)?.parse().ok()?;
-    Some((utime + stime) / 100.0)
-}
-
-/// One benchmark row.
-#[derive(Debug, Clone, Copy)]
-pub struct Row {
-    /// Disks.
-    pub n: usize,
-    /// Packing fraction.
-    pub phi: f64,
-    /// Restitution.
-    pub alpha: f64,
-    /// Collisions timed.
-    pub collisions: u64,
-    /// CPU seconds.
-    pub cpu_seconds: f64,
-}
-
-/// Time one system: warm-up `warm` collisions per disk, then `timed` collisions per disk.
-pub fn time_system(
-    phi: f64,
-    box_side: f64,
-    settings: &MdSettings,
-    warm: f64,
-    timed: f64,
-    verbose: bool,
-) -> anyhow::Result<Row> {
-    let point = StatePoint::new(phi, 0.8)?;
-    let geometry = Configuration::reference_pair(box_side, 10.0, 30.0)?;
-    let mut sim = Simulation::new(&point, &geometry, settings, 7)?;
-    let n = sim.engine().disk_count();
-    let engine = sim.engine_mut();
-    let warm_target = (warm * n as f64 / 2.0) as u64;
-    engine.run_until(warm_target, f64::MAX);
-    engine.resort_by_cell();
-    let start_collisions = engine.counters().disk_collisions;
-    let target = start_collisions + (timed * n as f64 / 2.0) as u64;
-    let wall = std::time::Instant::now();
-    let cpu0 = thread_cpu_seconds();
-    engine.run_until(target, f64::MAX);
-    let c = engine.counters();
-    if verbose {
-        eprintln!("# n={n} counters per disk-disk collision: {:?}", c);
-    }
-    let cpu = match (cpu0, thread_cpu_seconds()) {
-        (Some(a), Some(b)) => b - a,
-        _ => wall.elapsed().as_secs_f64(),
-    };
-    Ok(Row {
-        n,
-        phi,
-        alpha: 0.8,
-        collisions: engine.counters().disk_collisions - start_collisions,
-        cpu_seconds: cpu,
-    })
-}
-
-/// Box side giving about `n` disks at `phi` with the reference intruder pair (R = 10).
-pub fn box_side_for(n: usize, phi: f64) -> f64 {
-    let pi = std::f64::consts::PI;
-    (n as f64 * pi / phi + 2.0 * pi * 100.0).sqrt()
-}
-
 /// Run `grancasimir bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = MdSettings {
@@ -146,48 +57,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         samples: 0,
         ..MdSettings::default()
     };
-    let (warm, timed) = if args.quick {
+    let spans = if args.quick {
         (20.0, 60.0)
     } else {
         (50.0, 300.0)
     };
-    let mut systems: Vec<(f64, f64)> = Vec::new();
-    if args.sizes.is_none() || args.reference_only {
-        systems.extend([(0.24, 200.0), (0.66, 200.0)]);
-    }
-    if !args.reference_only {
-        let sizes: Vec<usize> = match &args.sizes {
-            Some(s) => {
-                // Every size checked before any is timed: the range, then the memory it needs.
-                let gib =
-                    |n: usize| crate::md::engine::memory_for_disks(n as f64) / (1u64 << 30) as f64;
-                // From 1000 disks the box (73 r at phi = 0.66) holds the reference pair at D_AB = 30 r with its
-                // images; 100 disks gave a 33 r box and an overlap error that named no flag.
-                if let Some(&n) = s.iter().find(|&&n| !(1000..=100_000_000).contains(&n)) {
-                    return Err(crate::Error::out_of_range(
-                        "--sizes",
-                        n as f64,
-                        format!(
-                            "1000 <= size <= 1e8 disks (the box of a smaller system cannot hold the reference pair; {n} disks would need about {:.3} GiB of memory)",
-                            gib(n)
-                        ),
-                    )
-                    .into());
-                }
-                for &n in s {
-                    crate::md::engine::check_memory(
-                        "--sizes",
-                        &format!("{n} disks"),
-                        crate::md::engine::memory_for_disks(n as f64),
-                    )?;
-                }
-                s.clone()
-            }
-            None if args.quick => vec![1000, 10000, 30000],
-            None => vec![1000, 3000, 10000, 30000, 100000],
-        };
-        systems.extend(sizes.iter().map(|&n| (0.66, box_side_for(n, 0.66))));
-    }
+    let systems = systems(args.sizes.as_deref(), args.quick, args.reference_only)?;
     eprintln!(
         "# machine: {}; load average {}; schedule {}, kick rate {} per Enskog collision time, one thread",
         cpu_model().unwrap_or_else(|| "unknown processor".to_string()),
@@ -203,14 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!("n,phi,alpha,collisions,cpu_seconds,collisions_per_cpu_second");
     let mut rates: Vec<(usize, f64, f64)> = Vec::new();
     for (phi, l) in systems {
-        let mut rows = Vec::new();
-        for _ in 0..args.repeat.max(1) {
-            rows.push(time_system(phi, l, &settings, warm, timed, args.verbose)?);
-        }
-        rows.sort_by(|a, b| {
-            (a.collisions as f64 / a.cpu_seconds).total_cmp(&(b.collisions as f64 / b.cpu_seconds))
-        });
-        let r = rows[rows.len() / 2];
+        let r = median_row(phi, l, &settings, spans, args.repeat, args.verbose)?;
         println!(
             "{},{},{},{},{:.4},{:.0}",
             r.n,
@@ -226,167 +94,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("{line}");
     }
     Ok(())
-}
-
-/// The speed bar of the MD engine (3 million collisions per CPU-second on both reference systems, cost per
-/// collision flat within 30 % from N = 1000 to 100000), checked against the rows `(n, phi, rate)` measured.
-pub fn bar_summary(rates: &[(usize, f64, f64)]) -> Vec<String> {
-    const BAR: f64 = 3.0e6;
-    let mut lines = Vec::new();
-    // The two reference systems come first and are at L = 200 (N = 3008 and 8271).
-    let reference: Vec<_> = rates
-        .iter()
-        .filter(|(n, phi, _)| (*phi == 0.24 && *n == 3008) || (*phi == 0.66 && *n == 8271))
-        .collect();
-    if !reference.is_empty() {
-        let text: Vec<String> = reference
-            .iter()
-            .map(|(n, phi, r)| format!("{:.2} M (N = {n}, phi = {phi})", r / 1e6))
-            .collect();
-        let met = reference.iter().all(|(_, _, r)| *r >= BAR);
-        lines.push(format!(
-            "# bar: >= 3 M collisions per CPU-second on the reference systems: {} -> {}",
-            text.join(", "),
-            if met { "met" } else { "not met" }
-        ));
-    }
-    let small = rates.iter().find(|(n, phi, _)| *n <= 1100 && *phi == 0.66);
-    let large = rates
-        .iter()
-        .find(|(n, phi, _)| *n >= 90_000 && *phi == 0.66);
-    if let (Some(s), Some(l)) = (small, large) {
-        let ratio = s.2 / l.2;
-        lines.push(format!(
-            "# bar: cost per collision N = {} -> {}: x{ratio:.2} (flat within 30 % means <= 1.30) -> {}",
-            s.0,
-            l.0,
-            if ratio <= 1.3 { "met" } else { "not met" }
-        ));
-    }
-    lines
-}
-
-/// Working-set sizes of the memory-latency profile (bytes): within the first-level cache, the second level, the
-/// reference systems' working set (1-4 MB), and main memory.
-pub const PROFILE_SIZES: [usize; 5] = [16 << 10, 256 << 10, 1 << 20, 4 << 20, 64 << 20];
-
-/// Nanoseconds per dependent load in a random cyclic chain of 64-byte lines spread over `bytes` of memory
-/// (each load's address is the value of the previous one, so no two overlap): the latency an event of the engine
-/// pays for each cache line it has to fetch from a working set of that size. `loads` loads are timed, after one
-/// untimed pass through the chain; the fastest of three timed passes counts.
-pub fn dependent_load_latency(bytes: usize, loads: usize) -> f64 {
-    use rand::{RngExt, SeedableRng};
-    const STRIDE: usize = 16; // u32 per 64-byte line
-    let lines = (bytes / 64).max(2);
-    // Sattolo's algorithm: a uniformly random permutation with one cycle through all lines.
-    let mut order: Vec<u32> = (0..lines as u32).collect();
-    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(1);
-    for i in (1..lines).rev() {
-        let j = rng.random_range(0..i);
-        order.swap(i, j);
-    }
-    let mut chain = vec![0u32; lines * STRIDE];
-    for k in 0..lines {
-        chain[order[k] as usize * STRIDE] = order[(k + 1) % lines] * STRIDE as u32;
-    }
-    let mut at = 0u32;
-    for _ in 0..lines {
-        at = chain[at as usize];
-    }
-    // Wall time, the fastest of three passes: the thread's CPU time advances in scheduler ticks (4 ms here),
-    // too coarse for a pass of a few milliseconds, and the fastest pass is the least disturbed by other work.
-    let mut seconds = f64::INFINITY;
-    for _ in 0..3 {
-        let wall = std::time::Instant::now();
-        for _ in 0..loads {
-            at = chain[at as usize];
-        }
-        std::hint::black_box(at);
-        seconds = seconds.min(wall.elapsed().as_secs_f64());
-    }
-    seconds * 1e9 / loads as f64
-}
-
-/// The dependent-load latency (ns) at each of [`PROFILE_SIZES`]. Machines of one kind differ by a factor of
-/// 2-3 in collisions per CPU-second for the same binary; this profile says how the machine a row was measured
-/// on serves a working set of each size.
-pub fn memory_latency_profile() -> Vec<(usize, f64)> {
-    PROFILE_SIZES
-        .iter()
-        .map(|&bytes| (bytes, dependent_load_latency(bytes, 1_000_000)))
-        .collect()
-}
-
-/// The comment line of a memory-latency profile.
-pub fn memory_profile_line(profile: &[(usize, f64)]) -> String {
-    let parts: Vec<String> = profile
-        .iter()
-        .map(|&(bytes, ns)| {
-            let size = if bytes >= 1 << 20 {
-                format!("{} MB", bytes >> 20)
-            } else {
-                format!("{} KB", bytes >> 10)
-            };
-            format!("{size} {ns:.1} ns")
-        })
-        .collect();
-    format!(
-        "# memory: latency of a dependent load from a random working set of {}",
-        parts.join(", ")
-    )
-}
-
-/// The processor's model name from /proc/cpuinfo.
-fn cpu_model() -> Option<String> {
-    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    text.lines()
-        .find(|l| l.starts_with("model name"))
-        .and_then(|l| l.split(':').nth(1))
-        .map(|v| v.trim().to_string())
-}
-
-/// The 1-, 5- and 15-minute load averages from /proc/loadavg.
-fn load_average() -> Option<String> {
-    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
-    let parts: Vec<&str> = text.split_whitespace().take(3).collect();
-    (parts.len() == 3).then(|| parts.join(" "))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bar_summary_reads_the_reference_rows_and_the_scaling_ratio() {
-        let rows = [
-            (3008, 0.24, 3.1e6),
-            (8271, 0.66, 2.0e6),
-            (1000, 0.66, 4.0e6),
-            (100000, 0.66, 3.2e6),
-        ];
-        let lines = bar_summary(&rows);
-        assert_eq!(lines.len(), 2);
-        assert!(
-            lines[0].contains("3.10 M (N = 3008") && lines[0].ends_with("not met"),
-            "{}",
-            lines[0]
-        );
-        assert!(
-            lines[1].contains("x1.25") && lines[1].ends_with("-> met"),
-            "{}",
-            lines[1]
-        );
-        assert!(bar_summary(&[(1000, 0.66, 1.0)]).is_empty());
-    }
-
-    #[test]
-    fn memory_latency_is_positive_and_named_per_size() {
-        let small = dependent_load_latency(32 << 10, 200_000);
-        assert!(small.is_finite() && small > 0.0 && small < 1e3, "{small}");
-        let line = memory_profile_line(&[(32 << 10, 2.25), (4 << 20, 118.04)]);
-        assert_eq!(
-            line,
-            "# memory: latency of a dependent load from a random working set of 32 KB 2.2 ns, 4 MB 118.0 ns"
-        );
-    }
 }

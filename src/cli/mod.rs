@@ -99,7 +99,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Man { out } => {
             let command = <Cli as clap::CommandFactory>::command();
-            std::fs::create_dir_all(&out).map_err(|e| crate::Error::io(&out, e))?;
+            crate::io::fs::create_dir_all(&out)?;
             clap_mangen::generate_to(command, &out).map_err(|e| crate::Error::io(&out, e))?;
             println!("wrote the manual pages into {}", out.display());
             Ok(())

@@ -1,10 +1,10 @@
 //! The `validate` command: MD and theory side by side, with a Markdown report (docs: README "Validation").
 
+use crate::cli::flags::TerminalProgress;
 use crate::error::Error;
-use crate::validation::report::{build_report, write_report, Provenance};
-use crate::validation::run::estimate_full_seconds;
-use crate::validation::{run_plan, Mode, ReferencePair, RunFolder, ValidationPlan};
-use std::path::PathBuf;
+use crate::study::validate::{MergeWritten, ShardStart, ValidateStart, Written};
+use crate::validation::{Mode, ValidationPlan};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `grancasimir validate`.
 #[derive(Debug, Clone, clap::Args)]
@@ -96,164 +96,8 @@ pub struct Args {
     pub submit: bool,
 }
 
-/// The plan and mode saved in the run folder `dir`.
-fn saved_plan(dir: &std::path::Path) -> anyhow::Result<(ValidationPlan, Mode)> {
-    let plan_path = dir.join("plan.toml");
-    if !plan_path.exists() {
-        anyhow::bail!(
-            "{} is not a validation run folder: it has no plan.toml",
-            dir.display()
-        );
-    }
-    let plan = ValidationPlan::load(&plan_path)?;
-    let mode_text = std::fs::read_to_string(dir.join("mode")).unwrap_or_else(|_| "quick".into());
-    let mode = if mode_text.trim() == "full" {
-        Mode::Full
-    } else {
-        Mode::Quick
-    };
-    Ok((plan, mode))
-}
-
-/// Rebuild the report of `dir` from its saved points (finished, or partial for an interrupted point).
-fn rebuild(
-    dir: &std::path::Path,
-    geometry: Option<crate::theory::GeometryRule>,
-) -> anyhow::Result<()> {
-    let (mut plan, mode) = saved_plan(dir)?;
-    if let Some(g) = geometry {
-        plan.geometry = g;
-    }
-    let folder = RunFolder::new(dir, plan.checkpoint_minutes);
-    let mut points = Vec::new();
-    for p in plan.points()? {
-        if let Some(outcome) = folder.load_finished(&p.label)? {
-            points.push(outcome);
-        } else if let Some(outcome) = folder.load_partial(&p.label)? {
-            eprintln!(
-                "{}: interrupted, {} intervals up to its last checkpoint",
-                p.label, outcome.intervals
-            );
-            points.push(outcome);
-        }
-    }
-    if points.is_empty() {
-        anyhow::bail!("{}: no measured points to rebuild from", dir.display());
-    }
-    let wall_seconds = points.iter().map(|p| p.wall_seconds).sum();
-    let outcome = crate::validation::ValidationOutcome {
-        mode,
-        points,
-        wall_seconds,
-    };
-    let report = build_report(&plan, &outcome, &plan.reference_pairs()?)?;
-    let provenance = Provenance {
-        command: std::fs::read_to_string(dir.join("command"))
-            .unwrap_or_default()
-            .trim()
-            .to_string(),
-        commit: commit(),
-        date: utc_now(),
-    };
-    let files = write_report(dir, &plan, &outcome, &report, &provenance)?;
-    println!(
-        "{}",
-        crate::validation::report::markdown(&plan, &outcome, &report, &provenance)
-    );
-    eprintln!("rebuilt {} files in {}", files.len(), dir.display());
-    Ok(())
-}
-
-/// The geometry comparison of `sources`, printed and written to `out` if given.
-fn compare_geometry(sources: &[PathBuf], out: Option<&std::path::Path>) -> anyhow::Result<()> {
-    use crate::validation::geometry::GeometryComparison;
-    let comparison = GeometryComparison::new(sources)?;
-    let markdown = format!(
-        "# Geometry rules against the MD\n\nCommand `{}`, {}.\n\n{}",
-        this_command(),
-        utc_now(),
-        comparison.markdown()
-    );
-    println!("{markdown}");
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        let path = dir.join("geometry.md");
-        crate::io::folder::write_result(&path, &markdown)?;
-        let header = vec![
-            "geometry rules against the MD: per intruder, MD force (T_0/r, block standard errors) and the theory at T_s under each rule (docs/theory.md 6.5)".to_string(),
-        ];
-        let columns = GeometryComparison::columns();
-        let columns: Vec<&str> = columns.iter().map(String::as_str).collect();
-        crate::io::csv_out::write_text_table(
-            Some(&dir.join("geometry.csv")),
-            &header,
-            &columns,
-            &comparison.rows(),
-        )?;
-        crate::io::csv_out::write_text_table(
-            Some(&dir.join("geometry-fits.csv")),
-            &["chi^2 of each geometry rule against every MD force component: at A = 1 and with one fitted amplitude A".to_string()],
-            &GeometryComparison::FIT_COLUMNS,
-            &comparison.fit_rows(),
-        )?;
-        eprintln!(
-            "wrote geometry.md, geometry.csv, geometry-fits.csv in {}",
-            dir.display()
-        );
-    }
-    Ok(())
-}
-
-/// The commit the running binary was built from (not the checkout it runs in).
-fn commit() -> String {
-    crate::BUILD_COMMIT.to_string()
-}
-
-/// The command line of this process and the commit of its binary, as recorded in a run folder's `command`.
-fn this_command() -> String {
-    format!(
-        "{} (grancasimir built at commit {})",
-        std::env::args().collect::<Vec<_>>().join(" "),
-        crate::BUILD_COMMIT
-    )
-}
-
-/// UTC date and time from the system clock (civil calendar from days since the epoch).
-fn utc_now() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    let days = (secs / 86_400) as i64;
-    let rem = secs % 86_400;
-    // Howard Hinnant's civil_from_days.
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!(
-        "{year:04}-{month:02}-{day:02} {:02}:{:02} UTC",
-        rem / 3600,
-        (rem % 3600) / 60
-    )
-}
-
 /// The plan of a new run from the arguments: the plan file (or the default plan) with the flags' overrides,
 /// checked (errors name the flag).
-/// Check every point's state and placement of `plan` before anything is written; an error names the plan
-/// file when the plan came from one.
-fn preflight(args: &Args, plan: &ValidationPlan) -> crate::Result<()> {
-    crate::validation::run::preflight(plan).map_err(|e| match &args.plan {
-        Some(p) => crate::config::in_file(e, p),
-        None => e,
-    })
-}
-
 fn plan_of(args: &Args) -> anyhow::Result<ValidationPlan> {
     let mut plan = match &args.plan {
         Some(p) => {
@@ -297,59 +141,6 @@ fn plan_of(args: &Args) -> anyhow::Result<ValidationPlan> {
     Ok(plan)
 }
 
-/// Set up a new run folder from the arguments: the plan (with overrides), the mode, and the folder holding
-/// what a rebuild or a resume needs (the plan and the mode).
-/// The plan, mode and folder of a new run, with the plan's reference pairs (loaded before the folder is made, so
-/// that a bad `pair_references` is refused before anything runs).
-fn new_run(
-    args: &Args,
-) -> anyhow::Result<(
-    ValidationPlan,
-    Mode,
-    crate::io::folder::RunFolderGuard,
-    Vec<ReferencePair>,
-)> {
-    let mode = if args.full { Mode::Full } else { Mode::Quick };
-    let plan = plan_of(args)?;
-    let references = plan.reference_pairs()?;
-    // Every point's state and placement checked before the folder is made or replaced.
-    preflight(args, &plan)?;
-    let dir = args.out.clone().unwrap_or_else(|| {
-        let stamp: String = utc_now()
-            .chars()
-            .filter_map(|c| match c {
-                '0'..='9' => Some(c),
-                ' ' => Some('-'),
-                _ => None,
-            })
-            .collect();
-        PathBuf::from("target").join("grancasimir").join(format!(
-            "validate-{}-{}",
-            if mode == Mode::Full { "full" } else { "quick" },
-            stamp.trim_end_matches("-")
-        ))
-    });
-    let guard = crate::io::folder::RunFolderGuard::create(
-        &dir,
-        args.force,
-        "validate",
-        Some(plan_digest(&plan)),
-    )?;
-    let dir = guard.dir().to_path_buf();
-    std::fs::create_dir_all(dir.join("points")).map_err(|e| Error::io(&dir, e))?;
-    let saved = [
-        ("plan.toml", plan_text(&plan)),
-        (
-            "mode",
-            format!("{}\n", if mode == Mode::Full { "full" } else { "quick" }),
-        ),
-    ];
-    for (name, text) in saved {
-        crate::io::folder::write_result(&dir.join(name), &text)?;
-    }
-    Ok((plan, mode, guard, references))
-}
-
 /// The flag that sets plan key `key` (`quick_minutes` -> `--minutes`), or the key itself.
 fn flag_of(key: &str) -> String {
     match key {
@@ -360,27 +151,38 @@ fn flag_of(key: &str) -> String {
     }
 }
 
-/// The plan as saved in a run folder.
-fn plan_text(plan: &ValidationPlan) -> String {
-    plan.to_toml()
+/// Print a written report: its Markdown on standard output.
+fn print_report(written: &Written) {
+    println!("{}", written.markdown);
 }
 
-/// The digest of a plan (of its saved text, so that an edited `plan.toml` is told from the one the run began
-/// with).
-fn plan_digest(plan: &ValidationPlan) -> u64 {
-    plan.digest()
+fn say(line: &str) {
+    eprintln!("{line}");
 }
 
 /// Run `grancasimir validate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = &args.rebuild {
-        return rebuild(dir, args.geometry);
+        let written = crate::study::validate::rebuild(dir, args.geometry, &say)?;
+        print_report(&written);
+        eprintln!("rebuilt {} files in {}", written.files.len(), dir.display());
+        return Ok(());
     }
     if let Some(sources) = &args.compare_geometry {
-        return compare_geometry(sources, args.out.as_deref());
+        let written = crate::study::validate::compare_geometry(sources, args.out.as_deref())?;
+        print_report(&written);
+        if let Some(dir) = &args.out {
+            eprintln!(
+                "wrote geometry.md, geometry.csv, geometry-fits.csv in {}",
+                dir.display()
+            );
+        }
+        return Ok(());
     }
     if let Some(dir) = &args.merge {
-        return merge(dir);
+        let merged = crate::study::validate::merge(dir, &say)?;
+        print_merge(dir, &merged);
+        return Ok(());
     }
     if args.slurm {
         return slurm(&args);
@@ -388,109 +190,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(spec) = &args.shard {
         return shard(&args, spec);
     }
-    if let Some(dir) = &args.resume {
-        let sharded = crate::io::folder::read_marker(dir)?
-            .is_some_and(|m| m.command == crate::validation::shard::SHARDED_COMMAND);
-        if sharded {
-            return Err(Error::invalid(
-                "--resume",
-                format!(
-                    "{} is a sharded run folder: continue shard K of N with `validate --resume {} --shard K/N`, \
-                     merge the finished shards with `validate --merge {}`",
-                    dir.display(),
-                    dir.display(),
-                    dir.display()
-                ),
-            )
-            .into());
-        }
-    }
-    let (plan, mode, guard, references, command) = match &args.resume {
-        Some(dir) => {
-            let (plan, mode) = saved_plan(dir)?;
-            let plan_path = dir.join("plan.toml");
-            plan.validate()
-                .map_err(|e| crate::config::in_file(e, &plan_path))?;
-            let guard = crate::io::folder::RunFolderGuard::resume(
-                dir,
-                "validate",
-                plan_digest(&plan),
-                &plan_path,
-            )?;
-            let references = plan.reference_pairs()?;
-            eprintln!("validate: continuing the run in {}", dir.display());
-            let before = std::fs::read_to_string(dir.join("command")).unwrap_or_default();
-            let command = format!("{} (continued with: {})", before.trim(), this_command());
-            (plan, mode, guard, references, command)
-        }
-        None => {
-            let (plan, mode, guard, references) = new_run(&args)?;
-            (plan, mode, guard, references, this_command())
-        }
+    let start = match &args.resume {
+        Some(dir) => ValidateStart::Resume(dir.clone()),
+        None => ValidateStart::New {
+            mode: if args.full { Mode::Full } else { Mode::Quick },
+            plan: Box::new(plan_of(&args)?),
+            plan_file: args.plan.clone(),
+            out: args.out.clone(),
+            force: args.force,
+        },
     };
-    let dir = guard.dir().to_path_buf();
-    crate::io::folder::write_result(&dir.join("command"), &format!("{command}\n"))?;
-    let points = plan.points()?;
-    match mode {
-        Mode::Quick => eprintln!(
-            "validate (quick): {} points, about {:.1} minutes of simulation on {} replicas each; results in {}",
-            points.len(),
-            plan.quick_minutes,
-            plan.replicas,
-            dir.display()
-        ),
-        Mode::Full => {
-            eprintln!("validate (full): calibrating the engine speed ...");
-            let seconds = estimate_full_seconds(&plan)?;
-            eprintln!(
-                "validate (full): {} points x {} intervals: estimated {:.1} hours on this machine; results in {}",
-                points.len(),
-                plan.full_intervals,
-                seconds / 3600.0,
-                dir.display()
-            );
-        }
-    }
-    let bar = if crate::cli::flags::progress_shown() {
-        let bar = indicatif::ProgressBar::new(1000);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {percent:>3}% {elapsed_precise} ETA {eta} {msg}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(bar)
-    } else {
-        None
-    };
-    let progress = |fraction: f64, label: &str| {
-        if let Some(b) = &bar {
-            b.set_position((fraction * 1000.0).round() as u64);
-            b.set_message(label.to_string());
-        }
-    };
-    let folder = RunFolder::new(&dir, plan.checkpoint_minutes);
-    let outcome = run_plan(&plan, mode, &progress, Some(&folder))?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
-    let report = build_report(&plan, &outcome, &references)?;
-    let provenance = Provenance {
-        command,
-        commit: commit(),
-        date: utc_now(),
-    };
-    let files = write_report(&dir, &plan, &outcome, &report, &provenance)?;
-    let final_dir = guard.finish()?;
-    let files: Vec<PathBuf> = files
-        .iter()
-        .map(|f| final_dir.join(f.strip_prefix(&dir).unwrap_or(f)))
-        .collect();
-    let md = crate::validation::report::markdown(&plan, &outcome, &report, &provenance);
-    println!("{md}");
+    let written = crate::study::validate::run(&start, &TerminalProgress::new(), &say)?;
+    print_report(&written);
     eprintln!(
         "wrote {}",
-        files
+        written
+            .files
             .iter()
             .map(|f| f.display().to_string())
             .collect::<Vec<_>>()
@@ -499,125 +214,60 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `validate --shard K/N`: run (or, with `--resume DIR`, continue) one shard of a sharded full-mode run.
-fn shard(args: &Args, text: &str) -> anyhow::Result<()> {
-    use crate::validation::shard::{run_shard, ShardSpec, ShardedFolder};
-    let spec = ShardSpec::parse(text)?;
-    let (folder, plan, resume) = match &args.resume {
-        Some(dir) => {
-            let folder = ShardedFolder::new(dir);
-            let plan = folder.load_plan("--resume")?;
-            (folder, plan, true)
-        }
-        None => {
-            let Some(out) = &args.out else {
-                return Err(Error::invalid(
-                    "--shard",
-                    "needs --out DIR (the sharded run folder; shard K writes into DIR/shards/K), or --resume DIR \
-                     to continue a shard of an existing sharded run folder",
-                )
-                .into());
-            };
-            let plan = plan_of(args)?;
-            preflight(args, &plan)?;
-            spec.check_units(crate::validation::shard::units(&plan)?.len(), "--shard")?;
-            let folder = ShardedFolder::new(out);
-            folder.prepare(&plan)?;
-            (folder, plan, false)
-        }
-    };
-    let tag = format!("shard {}/{}", spec.index, spec.count);
-    eprintln!(
-        "validate ({tag}, full mode): {} intervals per replica; results in {}",
-        plan.intervals_per_replica(),
-        folder.shard_dir(spec.index).display()
-    );
-    let done = run_shard(&folder, &plan, spec, resume, &|m: &str| {
-        eprintln!("{tag}: {m}")
-    })?;
-    eprintln!(
-        "{tag}: finished, {} replicas; once every shard finished: grancasimir validate --merge {}",
-        done.len(),
-        folder.dir().display()
-    );
-    Ok(())
-}
-
-/// `validate --merge DIR`: combine the finished shards into DIR's report.
-fn merge(dir: &std::path::Path) -> anyhow::Result<()> {
-    use crate::validation::shard::{merge, ShardState, ShardedFolder};
-    let folder = ShardedFolder::new(dir);
-    let merged = merge(&folder)?;
-    for s in &merged.shards {
-        eprintln!("{s}");
-    }
-    if merged.outcome.points.is_empty() {
-        return Err(Error::invalid(
-            "--merge",
-            format!(
-                "{}: no shard has finished a replica yet; nothing to merge",
-                dir.display()
-            ),
-        )
-        .into());
-    }
-    let _lock = crate::io::folder::RunLock::acquire(dir)?;
-    let plan = &merged.plan;
-    let points = dir.join("points");
-    std::fs::create_dir_all(&points).map_err(|e| Error::io(&points, e))?;
-    for p in &merged.outcome.points {
-        crate::io::checkpoint::save_json(&points.join(format!("{}.json", p.label)), p)?;
-    }
-    for (label, replica, log) in &merged.logs {
-        let to = points.join(label).join(format!("replica-{replica}.csv"));
-        std::fs::create_dir_all(points.join(label)).map_err(|e| Error::io(&points, e))?;
-        let text = std::fs::read_to_string(log).map_err(|e| Error::io(log, e))?;
-        crate::io::folder::write_result(&to, &text)?;
-    }
-    let command = this_command();
-    crate::io::folder::write_result(&dir.join("command"), &format!("{command}\n"))?;
-    let report = build_report(plan, &merged.outcome, &plan.reference_pairs()?)?;
-    let provenance = Provenance {
-        command,
-        commit: commit(),
-        date: utc_now(),
-    };
-    let files = write_report(dir, plan, &merged.outcome, &report, &provenance)?;
-    println!(
-        "{}",
-        crate::validation::report::markdown(plan, &merged.outcome, &report, &provenance)
-    );
-    let pending: Vec<String> = merged
-        .shards
-        .iter()
-        .filter(|s| s.state != ShardState::Finished)
-        .map(|s| s.shard.to_string())
-        .collect();
+/// What `validate --merge DIR` prints after the report: whether every shard was merged.
+fn print_merge(dir: &Path, merged: &MergeWritten) {
+    print_report(&merged.written);
+    let pending = merged.pending();
     if pending.is_empty() {
         eprintln!(
             "merged all {} shards into {} ({} files)",
             merged.shards.len(),
             dir.display(),
-            files.len()
+            merged.written.files.len()
         );
     } else {
+        let pending: Vec<String> = pending.iter().map(usize::to_string).collect();
         eprintln!(
             "merge incomplete: shards {} have not finished (see above); the report holds the {} finished \
              replicas only (points with missing replicas marked interrupted); merge again when they finish",
             pending.join(", "),
-            merged.logs.len()
+            merged.replicas
         );
     }
+}
+
+/// `validate --shard K/N`: run (or, with `--resume DIR`, continue) one shard of a sharded full-mode run.
+fn shard(args: &Args, text: &str) -> anyhow::Result<()> {
+    let spec = crate::validation::shard::ShardSpec::parse(text)?;
+    let start = match (&args.resume, &args.out) {
+        (Some(dir), _) => ShardStart::Resume(dir.clone()),
+        (None, Some(out)) => ShardStart::New {
+            plan: Box::new(plan_of(args)?),
+            plan_file: args.plan.clone(),
+            out: out.clone(),
+        },
+        (None, None) => {
+            return Err(Error::invalid(
+                "--shard",
+                "needs --out DIR (the sharded run folder; shard K writes into DIR/shards/K), or --resume DIR \
+                 to continue a shard of an existing sharded run folder",
+            )
+            .into())
+        }
+    };
+    let (folder, done) = crate::study::validate::shard(&start, spec, &say)?;
+    eprintln!(
+        "shard {}/{}: finished, {done} replicas; once every shard finished: grancasimir validate --merge {}",
+        spec.index,
+        spec.count,
+        folder.dir().display()
+    );
     Ok(())
 }
 
 /// `validate --slurm`: the cost estimate, then the job-array and merge scripts (and, with --submit, the jobs).
 fn slurm(args: &Args) -> anyhow::Result<()> {
-    use crate::validation::estimate::{cost_table, estimate_costs};
-    use crate::validation::shard::{units, ShardSpec, ShardedFolder};
-    use crate::validation::slurm::{
-        array_script, merge_script, parsable_job_id, shell_quote, SlurmSettings,
-    };
+    use crate::validation::slurm::{shell_quote, SlurmSettings};
     let Some(out) = &args.out else {
         return Err(Error::invalid(
             "--slurm",
@@ -627,105 +277,46 @@ fn slurm(args: &Args) -> anyhow::Result<()> {
         .into());
     };
     let plan = plan_of(args)?;
-    preflight(args, &plan)?;
-    let replicas = units(&plan)?.len();
-    let shards = args.shards.unwrap_or(replicas);
-    if shards == 0 {
-        return Err(Error::out_of_range(
-            "--shards",
-            0.0,
-            format!("1 <= shards <= {replicas} (the replicas of the plan in all)"),
-        )
-        .into());
-    }
-    ShardSpec {
-        index: 1,
-        count: shards,
-    }
-    .check_units(replicas, "--shards")?;
+    crate::study::validate::preflight(&plan, args.plan.as_deref())?;
+    let shards = crate::study::validate::slurm_shards(&plan, args.shards)?;
     let settings = SlurmSettings {
         shards,
         partition: args.partition.clone(),
         time: args.time.clone(),
         cpus_per_task: args.cpus_per_task.unwrap_or(1),
     };
-    settings.validate()?;
-    let recorded = std::path::Path::new("data/validation");
-    let costs = estimate_costs(&plan, recorded)?;
-    println!("{}", cost_table(&plan, &costs));
-    let folder = ShardedFolder::new(out);
-    folder.prepare(&plan)?;
-    let dir = std::fs::canonicalize(out).map_err(|e| Error::io(out, e))?;
-    let binary = std::env::current_exe()
-        .and_then(std::fs::canonicalize)
-        .map_err(|e| Error::io("the running grancasimir binary", e))?;
-    let scripts = dir.join("slurm");
-    std::fs::create_dir_all(&scripts).map_err(|e| Error::io(&scripts, e))?;
-    let run_path = scripts.join("run.sbatch");
-    let merge_path = scripts.join("merge.sbatch");
-    crate::io::folder::write_result(&run_path, &array_script(&binary, &dir, &settings))?;
-    crate::io::folder::write_result(&merge_path, &merge_script(&binary, &dir, &settings))?;
+    let s = crate::study::validate::slurm(&plan, &settings, out, &|table| println!("{table}"))?;
     println!(
         "wrote {} (a job array of {shards} tasks, one per shard) and {}",
-        run_path.display(),
-        merge_path.display()
+        s.run.display(),
+        s.merge.display()
     );
     let by_hand = format!(
         "jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}",
-        shell_quote(&run_path),
-        shell_quote(&merge_path)
+        shell_quote(&s.run),
+        shell_quote(&s.merge)
     );
     if !args.submit {
-        let installed = std::process::Command::new("sbatch")
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success());
         println!("submit with: {by_hand}");
-        if !installed {
+        if !crate::validation::slurm::sbatch_installed() {
             println!(
                 "(sbatch is not installed here: copy the folder to a Slurm cluster, or run the shards by hand: \
                  for k in $(seq 1 {shards}); do {} validate --resume {} --shard $k/{shards} & done; wait; {} \
                  validate --merge {})",
-                shell_quote(&binary),
-                shell_quote(&dir),
-                shell_quote(&binary),
-                shell_quote(&dir)
+                shell_quote(&s.binary),
+                shell_quote(&s.dir),
+                shell_quote(&s.binary),
+                shell_quote(&s.dir)
             );
         }
         return Ok(());
     }
-    let submit = |extra: &[String], script: &std::path::Path| -> anyhow::Result<u64> {
-        let out = std::process::Command::new("sbatch")
-            .arg("--parsable")
-            .args(extra)
-            .arg(script)
-            .output()
-            .map_err(|e| {
-                Error::invalid(
-                    "--submit",
-                    format!(
-                        "cannot run sbatch ({e}); is Slurm installed? The scripts are written: {by_hand}"
-                    ),
-                )
-            })?;
-        let text = String::from_utf8_lossy(&out.stdout);
-        match parsable_job_id(&text) {
-            Some(id) if out.status.success() => Ok(id),
-            _ => Err(Error::invalid(
-                "--submit",
-                format!(
-                    "sbatch {} failed ({}): {}{}",
-                    script.display(),
-                    out.status,
-                    text.trim(),
-                    String::from_utf8_lossy(&out.stderr).trim()
-                ),
-            )
-            .into()),
-        }
-    };
-    let array = submit(&[], &run_path)?;
-    let merge = submit(&[format!("--dependency=afterok:{array}")], &merge_path)?;
+    let array = crate::validation::slurm::submit(&[], &s.run, &by_hand)?;
+    let merge = crate::validation::slurm::submit(
+        &[format!("--dependency=afterok:{array}")],
+        &s.merge,
+        &by_hand,
+    )?;
     println!(
         "submitted: array job {array} (tasks {array}_1 .. {array}_{shards}), merge job {merge} \
          (--dependency=afterok:{array})"

@@ -44,7 +44,7 @@ pub mod simulation;
 pub mod statistics;
 
 pub use engine::{Engine, EngineCounters};
-pub use simulation::{IntervalRecord, Results, Simulation, StopReason, StopRule, StructureFactors};
+pub use simulation::{IntervalRecord, Results, Simulation, StructureFactors};
 pub use statistics::{block_standard_error, ForceStatistics, SeriesStatistics};
 
 use crate::error::{Error, Result};

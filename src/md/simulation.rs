@@ -30,7 +30,6 @@ use crate::error::{Error, Result};
 use crate::geometry::Configuration;
 use crate::state_point::StatePoint;
 use serde::{Deserialize, Serialize};
-use std::time::{Duration, Instant};
 
 /// One measurement interval.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -172,60 +171,6 @@ pub struct Results {
     pub structure: StructureFactors,
     /// Seeds of the runs combined.
     pub seeds: Vec<u64>,
-}
-
-/// When an adaptive run stops. Every present criterion is checked after each interval (after at least
-/// `min_intervals`); `max_intervals` always applies.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StopRule {
-    /// Never stop before this many intervals.
-    pub min_intervals: usize,
-    /// Always stop at this many intervals.
-    pub max_intervals: usize,
-    /// Stop when the sign of `F_x` on every intruder is resolved at this many standard errors.
-    pub resolve_sign_at: Option<f64>,
-    /// Stop when the standard error of every `F_x` is below this (`T_0/r`).
-    pub target_error: Option<f64>,
-    /// Stop when this much wall time has been spent in the call.
-    pub time_budget: Option<Duration>,
-}
-
-impl StopRule {
-    /// The criterion that ends a run once `min_intervals` are done, or `None` to go on. `watched` holds the
-    /// statistics of the quantities whose sign or error is judged (every one must meet the criterion);
-    /// `elapsed` is the wall time spent. `max_intervals` is the caller's to check.
-    pub fn decide(&self, watched: &[SeriesStatistics], elapsed: Duration) -> Option<StopReason> {
-        let all = |test: &dyn Fn(&SeriesStatistics) -> bool| {
-            !watched.is_empty() && watched.iter().all(|s| s.standard_error > 0.0 && test(s))
-        };
-        if let Some(z) = self.resolve_sign_at {
-            if all(&|s| s.mean.abs() > z * s.standard_error) {
-                return Some(StopReason::SignResolved);
-            }
-        }
-        if let Some(e) = self.target_error {
-            if all(&|s| s.standard_error < e) {
-                return Some(StopReason::TargetError);
-            }
-        }
-        match self.time_budget {
-            Some(b) if elapsed >= b => Some(StopReason::TimeBudget),
-            _ => None,
-        }
-    }
-}
-
-/// Why an adaptive run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StopReason {
-    /// `max_intervals` reached.
-    MaxIntervals,
-    /// The signs were resolved.
-    SignResolved,
-    /// The target error was reached.
-    TargetError,
-    /// The time budget ran out.
-    TimeBudget,
 }
 
 /// A complete, checkpointable MD run: engine state, RNG state, and everything measured so far.
@@ -452,32 +397,6 @@ impl Simulation {
         for _ in 0..count {
             let r = self.run_interval();
             each(r);
-        }
-    }
-
-    /// Run intervals until `rule` says stop; returns why.
-    pub fn run_adaptive(
-        &mut self,
-        rule: StopRule,
-        mut each: impl FnMut(&IntervalRecord),
-    ) -> StopReason {
-        let started = Instant::now();
-        let mut done = 0usize;
-        loop {
-            if done >= rule.max_intervals {
-                return StopReason::MaxIntervals;
-            }
-            let r = self.run_interval();
-            each(r);
-            done += 1;
-            if done < rule.min_intervals {
-                continue;
-            }
-            let results = self.results();
-            let watched: Vec<SeriesStatistics> = results.forces.iter().map(|f| f.force_x).collect();
-            if let Some(reason) = rule.decide(&watched, started.elapsed()) {
-                return reason;
-            }
         }
     }
 

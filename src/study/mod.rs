@@ -13,19 +13,26 @@
 //!   the sum of its pair forces, optionally swept over a position.
 //! * [`phase`], [`field`]: phase-diagram slices of the sign of the pair force; the force field on a test intruder.
 //! * [`reproduce`]: every theory figure and table of SSW12, one file per figure or table.
+//! * [`replica`]: the one replica runner (checkpoints, resume, interval logs, stop rule) of every study that runs
+//!   MD: [`md`] (an MD run and its folder), [`validate`] (theory against MD: plan runs, shards, merges, Slurm
+//!   scripts); [`bench`]: the engine's speed and the machine's memory latency.
 //! * [`parse`]: the text forms of settings values (`60x60`, `d=30`, `a,b`), shared by the command line and the
 //!   bindings.
 
+pub mod bench;
 pub mod field;
 pub mod force;
+pub mod md;
 pub mod model;
 pub mod nonadditivity;
 pub mod parse;
 pub mod phase;
 pub mod progress;
+pub mod replica;
 pub mod reproduce;
 pub mod state;
 pub mod structure;
+pub mod validate;
 
 use std::path::{Path, PathBuf};
 

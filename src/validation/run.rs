@@ -3,43 +3,16 @@
 use super::plan::{Mode, PlanPoint, PointKind, ValidationPlan};
 use crate::error::{Error, Result};
 use crate::md::{
-    ForceStatistics, IntervalRecord, MdSettings, Results, SeriesStatistics, Simulation, StopReason,
-    StopRule, StructureFactors,
+    ForceStatistics, IntervalRecord, MdSettings, Results, SeriesStatistics, Simulation,
+    StructureFactors,
 };
 use crate::state_point::StatePoint;
-use rayon::prelude::*;
+use crate::study::replica::{load_checkpoint, log_columns, ReplicaHooks, ReplicaSet, StopRule};
 use serde::Serialize;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-/// Why a point's simulation stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum StopCause {
-    /// The sign of the target force was resolved at 3 standard errors.
-    SignResolved,
-    /// The target standard error was reached.
-    TargetError,
-    /// The point's share of the time budget ran out.
-    TimeBudget,
-    /// The interval count of the plan was reached.
-    IntervalLimit,
-    /// The run was interrupted: what was measured up to its last checkpoint (a partial outcome).
-    Interrupted,
-}
-
-impl std::fmt::Display for StopCause {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            StopCause::SignResolved => "sign resolved at 3 sigma",
-            StopCause::TargetError => "target error reached",
-            StopCause::TimeBudget => "time budget",
-            StopCause::IntervalLimit => "interval count reached",
-            StopCause::Interrupted => "interrupted (partial, up to the last checkpoint)",
-        })
-    }
-}
+pub use crate::study::replica::StopCause;
 
 /// The MD measurements of one point (replicas combined).
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
@@ -223,24 +196,16 @@ impl RunFolder {
         let mut stale = vec![self.partial_path(&outcome.label)];
         stale.extend((0..outcome.seeds.len()).map(|k| self.replica_checkpoint(&outcome.label, k)));
         for p in stale {
-            if p.exists() {
-                std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
-            }
+            crate::io::fs::remove_file(&p)?;
         }
         Ok(())
     }
 
-    /// Checkpoint every replica of point `label` and its partial outcome.
-    fn save_progress(
-        &self,
-        label: &str,
-        sims: &[Simulation],
-        partial: &PointOutcome,
-    ) -> Result<()> {
-        for (k, sim) in sims.iter().enumerate() {
-            sim.save_checkpoint(&self.replica_checkpoint(label, k))?;
-        }
-        crate::io::checkpoint::save_json(&self.partial_path(label), partial)
+    /// The checkpoint paths of the replicas of point `label`.
+    fn replica_checkpoints(&self, label: &str, replicas: usize) -> Vec<PathBuf> {
+        (0..replicas)
+            .map(|k| self.replica_checkpoint(label, k))
+            .collect()
     }
 
     /// The replicas of an interrupted point `label` and the wall time it had run (s), if every replica left a
@@ -255,9 +220,7 @@ impl RunFolder {
         seeds: &[u64],
         digests: &[u64],
     ) -> Result<Option<(Vec<Simulation>, f64)>> {
-        let paths: Vec<PathBuf> = (0..seeds.len())
-            .map(|k| self.replica_checkpoint(label, k))
-            .collect();
+        let paths = self.replica_checkpoints(label, seeds.len());
         let present = paths.iter().filter(|p| p.exists()).count();
         if present == 0 {
             return Ok(None);
@@ -273,17 +236,7 @@ impl RunFolder {
         }
         let mut sims = Vec::with_capacity(paths.len());
         for ((path, &seed), &digest) in paths.iter().zip(seeds).zip(digests) {
-            let sim = Simulation::load_checkpoint_expecting(path, digest)?;
-            if sim.seed() != seed {
-                return Err(Error::Checkpoint {
-                    path: path.clone(),
-                    message: format!(
-                        "checkpoint of seed {}, but the plan gives this replica seed {seed}",
-                        sim.seed()
-                    ),
-                });
-            }
-            sims.push(sim);
+            sims.push(load_checkpoint(path, seed, digest)?);
         }
         let seconds = self
             .load_partial(label)?
@@ -298,7 +251,6 @@ impl RunFolder {
         Ok(Some((sims, seconds)))
     }
 
-    /// Open the interval CSV of every replica of `label`, rewritten from the records the replicas hold.
     /// The per-interval forces logged for point `label`, all replicas in order: the intruder names and, per
     /// intruder, the `[F_x, F_y]` series (T_0/r). `None` if the point has no interval logs.
     ///
@@ -306,9 +258,9 @@ impl RunFolder {
     /// A log that cannot be read or parsed.
     pub fn interval_forces(&self, label: &str) -> Result<Option<IntervalForces>> {
         let dir = self.point_dir(label);
-        let mut logs: Vec<(usize, PathBuf)> = match std::fs::read_dir(&dir) {
+        let mut logs: Vec<(usize, PathBuf)> = match crate::io::fs::read_dir(&dir) {
             Ok(entries) => entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
+                .into_iter()
                 .filter_map(|path| {
                     let name = path.file_name()?.to_str()?;
                     let k = name.strip_prefix("replica-")?.strip_suffix(".csv")?;
@@ -368,13 +320,13 @@ impl RunFolder {
         Ok(Some((names, forces)))
     }
 
-    fn open_logs(&self, label: &str, sims: &[Simulation]) -> Result<Vec<IntervalLog>> {
+    /// The interval CSVs of the replicas of point `label` (its folder created).
+    fn log_paths(&self, label: &str, replicas: usize) -> Result<Vec<PathBuf>> {
         let dir = self.point_dir(label);
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        sims.iter()
-            .enumerate()
-            .map(|(k, sim)| IntervalLog::create(&dir.join(format!("replica-{k}.csv")), sim))
-            .collect()
+        crate::io::fs::create_dir_all(&dir)?;
+        Ok((0..replicas)
+            .map(|k| dir.join(format!("replica-{k}.csv")))
+            .collect())
     }
 }
 
@@ -387,44 +339,6 @@ fn data_error(path: &Path, message: impl Into<String>) -> Error {
 
 /// Intruder names and, per intruder, the per-interval `[F_x, F_y]` series (T_0/r).
 pub type IntervalForces = (Vec<String>, Vec<Vec<[f64; 2]>>);
-
-/// The per-interval CSV of one replica, appended as intervals are measured.
-pub(super) struct IntervalLog {
-    path: PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
-    written: usize,
-}
-
-impl IntervalLog {
-    pub(super) fn create(path: &Path, sim: &Simulation) -> Result<Self> {
-        let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-        let mut log = IntervalLog {
-            path: path.to_path_buf(),
-            file: std::io::BufWriter::new(file),
-            written: 0,
-        };
-        let header = format!(
-            "# grancasimir validate, seed {}, N = {}; forces on the intruders in T_0/r\n{}\n",
-            sim.seed(),
-            sim.engine().disk_count(),
-            IntervalRecord::csv_header(sim.intruder_names())
-        );
-        log.file
-            .write_all(header.as_bytes())
-            .map_err(|e| Error::io(path, e))?;
-        log.append(sim)?;
-        Ok(log)
-    }
-
-    /// Write the records not yet written, and flush.
-    pub(super) fn append(&mut self, sim: &Simulation) -> Result<()> {
-        for r in &sim.records()[self.written..] {
-            writeln!(self.file, "{}", r.csv_row()).map_err(|e| Error::io(&self.path, e))?;
-        }
-        self.written = sim.records().len();
-        self.file.flush().map_err(|e| Error::io(&self.path, e))
-    }
-}
 
 /// Run one point: `replicas` simulations in parallel, in chunks of intervals, until the stop rule fires.
 ///
@@ -447,7 +361,6 @@ pub fn run_point(
     progress: &(dyn Fn(f64) + Sync),
     folder: Option<&RunFolder>,
 ) -> Result<PointOutcome> {
-    let started = Instant::now();
     let state = StatePoint::new(point.phi, plan.alpha)?;
     let settings = plan.md_settings(point.structure);
     let seeds: Vec<u64> = (0..plan.replicas)
@@ -461,89 +374,100 @@ pub fn run_point(
         Some(f) => f.load_progress(&point.label, &seeds, &digests)?,
         None => None,
     };
-    let (mut sims, before) = match resumed {
-        Some(found) => found,
+    let (mut set, fresh) = match resumed {
+        Some((sims, before)) => (ReplicaSet::new(sims).with_time_before(before), false),
         None => {
-            let mut sims: Vec<Simulation> = seeds
+            let sims: Vec<Simulation> = seeds
                 .iter()
                 .map(|&s| Simulation::new(&state, &point.configuration, &settings, s))
                 .collect::<Result<_>>()?;
-            sims.par_iter_mut().for_each(|s| {
-                s.warm_up();
-            });
-            (sims, 0.0)
+            (ReplicaSet::new(sims), true)
         }
     };
-    let elapsed = || Duration::from_secs_f64(before) + started.elapsed();
-    let mut logs = match folder {
-        Some(f) => Some(f.open_logs(&point.label, &sims)?),
-        None => None,
+    set = set.with_chunk(5);
+    if fresh {
+        set.warm_up(false)?;
+    }
+    if let Some(f) = folder {
+        let period = f.period;
+        set = set
+            .with_checkpoints(f.replica_checkpoints(&point.label, seeds.len()), period)
+            .with_logs(&f.log_paths(&point.label, seeds.len())?, |sim| {
+                format!(
+                    "# grancasimir validate, seed {}, N = {}; forces on the intruders in T_0/r\n{}\n",
+                    sim.seed(),
+                    sim.engine().disk_count(),
+                    log_columns(sim)
+                )
+            })?;
+    }
+    let rule = match mode {
+        Mode::Quick => StopRule {
+            max_intervals: usize::MAX,
+            min_intervals: plan.min_intervals,
+            resolve_sign_at: Some(3.0),
+            target_error: (plan.target_error > 0.0).then_some(plan.target_error),
+            time_budget: Some(budget),
+        },
+        Mode::Full => StopRule::intervals(plan.intervals_per_replica()),
     };
-    let mut last_save = Instant::now();
-    let per_replica_limit = match mode {
-        Mode::Quick => usize::MAX,
-        Mode::Full => plan.intervals_per_replica(),
+    let mut hooks = PointHooks {
+        plan,
+        point,
+        seeds: &seeds,
+        folder,
+        progress,
+        rule: &rule,
+        mode,
     };
-    let chunk = 5usize;
-    let stop = loop {
-        // Replicas resumed from checkpoints written one after another may hold different counts.
-        let done = sims.iter().map(|s| s.records().len()).min().unwrap_or(0);
-        if done >= per_replica_limit {
-            break StopCause::IntervalLimit;
-        }
-        sims.par_iter_mut().for_each(|s| {
-            let n = chunk.min(per_replica_limit.saturating_sub(s.records().len()));
-            for _ in 0..n {
-                s.run_interval();
+    let stop = set.run(&rule, &mut hooks)?;
+    outcome(plan, point, set.sims(), &seeds, stop, set.elapsed())
+}
+
+/// What a validation point adds to the replica runner: its partial outcome beside the checkpoints, its
+/// progress, and its watched quantity (the pair force, `f_x` on A for a triple).
+struct PointHooks<'a> {
+    plan: &'a ValidationPlan,
+    point: &'a PlanPoint,
+    seeds: &'a [u64],
+    folder: Option<&'a RunFolder>,
+    progress: &'a (dyn Fn(f64) + Sync),
+    rule: &'a StopRule,
+    mode: Mode,
+}
+
+impl ReplicaHooks for PointHooks<'_> {
+    fn round(&mut self, set: &ReplicaSet, _ran: u64) -> Result<()> {
+        let fraction = match (self.mode, self.rule.time_budget) {
+            (Mode::Quick, Some(budget)) => {
+                (set.elapsed().as_secs_f64() / budget.as_secs_f64()).min(1.0)
             }
-        });
-        if let Some(logs) = logs.as_mut() {
-            for (log, sim) in logs.iter_mut().zip(&sims) {
-                log.append(sim)?;
-            }
-        }
-        if let Some(f) = folder {
-            if last_save.elapsed() >= f.period {
-                let partial = outcome(
-                    plan,
-                    point,
-                    &sims,
-                    &seeds,
-                    StopCause::Interrupted,
-                    elapsed(),
-                )?;
-                f.save_progress(&point.label, &sims, &partial)?;
-                last_save = Instant::now();
-            }
-        }
-        let done = sims.iter().map(|s| s.records().len()).min().unwrap_or(0);
-        match mode {
-            Mode::Quick => {
-                let elapsed = elapsed();
-                progress((elapsed.as_secs_f64() / budget.as_secs_f64()).min(1.0));
-                let watched: Vec<SeriesStatistics> = if done >= plan.min_intervals {
-                    target_statistics(&sims, point).into_iter().collect()
-                } else {
-                    Vec::new()
-                };
-                let rule = StopRule {
-                    min_intervals: plan.min_intervals,
-                    max_intervals: usize::MAX,
-                    resolve_sign_at: Some(3.0),
-                    target_error: (plan.target_error > 0.0).then_some(plan.target_error),
-                    time_budget: Some(budget),
-                };
-                match rule.decide(&watched, elapsed) {
-                    Some(StopReason::SignResolved) => break StopCause::SignResolved,
-                    Some(StopReason::TargetError) => break StopCause::TargetError,
-                    Some(StopReason::TimeBudget) => break StopCause::TimeBudget,
-                    Some(StopReason::MaxIntervals) | None => {}
-                }
-            }
-            Mode::Full => progress(done as f64 / per_replica_limit as f64),
-        }
-    };
-    outcome(plan, point, &sims, &seeds, stop, elapsed())
+            _ => set.done() as f64 / self.rule.max_intervals as f64,
+        };
+        (self.progress)(fraction);
+        Ok(())
+    }
+
+    fn checkpointed(&mut self, set: &ReplicaSet) -> Result<()> {
+        let Some(f) = self.folder else {
+            return Ok(());
+        };
+        let partial = outcome(
+            self.plan,
+            self.point,
+            set.sims(),
+            self.seeds,
+            StopCause::Interrupted,
+            set.elapsed(),
+        )?;
+        crate::io::checkpoint::save_json(&f.partial_path(&self.point.label), &partial)
+    }
+
+    fn watched(&self, set: &ReplicaSet) -> Vec<SeriesStatistics> {
+        target_statistics(set.sims(), self.point)
+            .into_iter()
+            .collect()
+    }
 }
 
 /// The outcome of a point from its replicas.
@@ -720,19 +644,19 @@ mod tests {
     #[test]
     fn interval_logs_are_read_back_per_intruder_and_a_bad_row_is_named() {
         let dir = std::env::temp_dir().join(format!("gc-logs-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let _ = crate::io::fs::remove_dir_all(&dir);
         let folder = RunFolder::new(&dir, 0.0);
         assert!(folder.interval_forces("p").unwrap().is_none());
         let point = folder.point_dir("p");
-        std::fs::create_dir_all(&point).unwrap();
+        crate::io::fs::create_dir_all(&point).unwrap();
         let header = "interval,F_x_A,F_y_A,F_x_B,F_y_B,T_s_over_T_0";
-        std::fs::write(
-            point.join("replica-1.csv"),
+        crate::io::fs::write(
+            &point.join("replica-1.csv"),
             format!("# second\n{header}\n0,5,6,7,8,1\n"),
         )
         .unwrap();
-        std::fs::write(
-            point.join("replica-0.csv"),
+        crate::io::fs::write(
+            &point.join("replica-0.csv"),
             format!("# first\n{header}\n0,1,2,3,4,1\n1,-1,-2,-3,-4,1\n"),
         )
         .unwrap();
@@ -740,8 +664,8 @@ mod tests {
         assert_eq!(names, ["A", "B"]);
         assert_eq!(forces[0], [[1.0, 2.0], [-1.0, -2.0], [5.0, 6.0]]);
         assert_eq!(forces[1], [[3.0, 4.0], [-3.0, -4.0], [7.0, 8.0]]);
-        std::fs::write(
-            point.join("replica-2.csv"),
+        crate::io::fs::write(
+            &point.join("replica-2.csv"),
             format!("{header}\n0,x,2,3,4,1\n"),
         )
         .unwrap();
@@ -750,6 +674,6 @@ mod tests {
             e.contains("replica-2.csv") && e.contains("bad force"),
             "{e}"
         );
-        let _ = std::fs::remove_dir_all(&dir);
+        let _ = crate::io::fs::remove_dir_all(&dir);
     }
 }

@@ -20,17 +20,19 @@
 //!   another plan or another binary commit, says which shards are missing, running or unfinished, and never
 //!   writes into `DIR/shards/`.
 
-use super::plan::{PlanPoint, ValidationPlan};
-use super::run::{outcome_of, IntervalLog, PointOutcome, StopCause, ValidationOutcome};
-use super::Mode;
+use super::plan::ValidationPlan;
 use crate::error::{Error, Result};
-use crate::io::folder::{read_marker, Marker, RunLock, MARKER};
-use crate::md::{IntervalRecord, Results, Simulation};
-use crate::state_point::StatePoint;
-use rayon::prelude::*;
+use crate::io::folder::{read_marker, Marker, MARKER};
+use crate::md::{IntervalRecord, Results};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+mod merging;
+mod running;
+
+pub use merging::{merge, Merged, ShardState, ShardStatus};
+pub use running::{run_shard, ShardReport};
 
 /// The marker command of a sharded run folder `DIR`.
 pub const SHARDED_COMMAND: &str = "validate-sharded";
@@ -166,21 +168,22 @@ pub struct ReplicaResult {
     pub replica: usize,
     /// Its seed.
     pub seed: u64,
-    /// Its settings digest ([`Simulation::settings_digest_of`], hex).
+    /// Its settings digest ([`crate::md::Simulation::settings_digest_of`], hex).
     pub settings_digest: String,
     /// Commit of the binary that ran it.
     pub commit: String,
     /// Wall time the replica ran, over all its resumes (s).
     pub wall_seconds: f64,
-    /// Statistics of its intervals ([`Simulation::results`]).
+    /// Statistics of its intervals ([`crate::md::Simulation::results`]).
     pub results: Results,
     /// Its intervals.
     pub records: Vec<IntervalRecord>,
 }
 
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-struct ReplicaProgress {
-    wall_seconds: f64,
+pub(super) struct ReplicaProgress {
+    /// Wall time the replica had run at its last checkpoint (s).
+    pub(super) wall_seconds: f64,
 }
 
 /// The folders of a sharded run `DIR` (module docs).
@@ -189,7 +192,7 @@ pub struct ShardedFolder {
     dir: PathBuf,
 }
 
-fn digest_hex(d: u64) -> String {
+pub(super) fn digest_hex(d: u64) -> String {
     format!("{d:016x}")
 }
 
@@ -209,7 +212,13 @@ impl ShardedFolder {
         self.dir.join("shards").join(shard.to_string())
     }
 
-    fn replica_path(&self, shard: usize, label: &str, replica: usize, suffix: &str) -> PathBuf {
+    pub(super) fn replica_path(
+        &self,
+        shard: usize,
+        label: &str,
+        replica: usize,
+        suffix: &str,
+    ) -> PathBuf {
         self.shard_dir(shard)
             .join("points")
             .join(label)
@@ -231,8 +240,8 @@ impl ShardedFolder {
     pub fn prepare(&self, plan: &ValidationPlan) -> Result<()> {
         let dir = &self.dir;
         let parent = crate::io::atomic::parent_of(dir);
-        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        match std::fs::create_dir(dir) {
+        crate::io::fs::create_dir_all(parent)?;
+        match crate::io::fs::create_dir(dir) {
             Ok(()) => {
                 crate::io::folder::write_result(&dir.join("plan.toml"), &plan.to_toml())?;
                 crate::io::folder::write_result(&dir.join("mode"), "full\n")?;
@@ -245,8 +254,9 @@ impl ShardedFolder {
                 crate::io::checkpoint::save_json(&dir.join(MARKER), &marker)?;
                 return Ok(());
             }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
-            Err(e) => return Err(Error::io(dir, e)),
+            Err(Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::AlreadyExists => {
+            }
+            Err(e) => return Err(e),
         }
         // Another shard may be setting the folder up this very moment: give it a few seconds.
         let mut marker = read_marker(dir)?;
@@ -333,7 +343,7 @@ impl ShardedFolder {
         Ok(plan)
     }
 
-    fn manifest_path(&self, shard: usize) -> PathBuf {
+    pub(super) fn manifest_path(&self, shard: usize) -> PathBuf {
         self.shard_dir(shard).join("shard.json")
     }
 
@@ -343,11 +353,12 @@ impl ShardedFolder {
     /// An unreadable manifest.
     pub fn manifests(&self) -> Result<Vec<ShardManifest>> {
         let root = self.dir.join("shards");
-        let Ok(entries) = std::fs::read_dir(&root) else {
+        let Ok(entries) = crate::io::fs::read_dir(&root) else {
             return Ok(Vec::new());
         };
         let mut shards: Vec<usize> = entries
-            .filter_map(|e| e.ok()?.file_name().to_str()?.parse().ok())
+            .iter()
+            .filter_map(|e| e.file_name()?.to_str()?.parse().ok())
             .collect();
         shards.sort_unstable();
         let mut out = Vec::new();
@@ -362,259 +373,8 @@ impl ShardedFolder {
     }
 }
 
-/// What [`run_shard`] reports as it goes: a replica started (from scratch or a checkpoint) or finished.
-pub type ShardReport<'a> = &'a (dyn Fn(&str) + Sync);
-
-/// Run shard `spec` of the sharded run `folder` for `plan` (full mode): every replica of the shard, in
-/// parallel, each from its checkpoint if it has one. `resume`: continue a shard that was started already (one
-/// never started is started); without it a started shard is refused.
-///
-/// # Errors
-/// A bad `--shard` for this plan, a shard started with another split, plan or binary commit (named), a shard
-/// locked by a live process, and the errors of the MD and its files.
-pub fn run_shard(
-    folder: &ShardedFolder,
-    plan: &ValidationPlan,
-    spec: ShardSpec,
-    resume: bool,
-    report: ShardReport<'_>,
-) -> Result<Vec<ReplicaResult>> {
-    plan.validate()?;
-    let all = units(plan)?;
-    spec.check_units(all.len(), "--shard")?;
-    let dir = folder.shard_dir(spec.index);
-    let digest = digest_hex(plan.digest());
-    let mine: Vec<&ReplicaUnit> = all
-        .iter()
-        .enumerate()
-        .filter(|(u, _)| spec.owns(*u))
-        .map(|(_, unit)| unit)
-        .collect();
-    let manifest = ShardManifest {
-        format: MANIFEST_FORMAT.into(),
-        shard: spec.index,
-        shards: spec.count,
-        plan_digest: digest.clone(),
-        commit: crate::BUILD_COMMIT.into(),
-        replicas: mine.iter().map(|u| (u.label.clone(), u.replica)).collect(),
-    };
-    let started_hint = format!(
-        "continue it with `validate --resume {} --shard {}/{}`",
-        folder.dir().display(),
-        spec.index,
-        spec.count
-    );
-    for other in folder.manifests()? {
-        if other.shards != spec.count {
-            return Err(Error::invalid(
-                "--shard",
-                format!(
-                    "{}/{}: {} holds shards of a split into {} (shard {} is {}/{}); every shard of a folder uses \
-                     the same N",
-                    spec.index,
-                    spec.count,
-                    folder.dir().display(),
-                    other.shards,
-                    other.shard,
-                    other.shard,
-                    other.shards
-                ),
-            ));
-        }
-    }
-    let root = folder.dir().join("shards");
-    std::fs::create_dir_all(&root).map_err(|e| Error::io(&root, e))?;
-    let fresh = match std::fs::create_dir(&dir) {
-        Ok(()) => true,
-        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => false,
-        Err(e) => return Err(Error::io(&dir, e)),
-    };
-    let _lock = RunLock::acquire(&dir)?;
-    let manifest_path = folder.manifest_path(spec.index);
-    if fresh || !manifest_path.exists() {
-        crate::io::checkpoint::save_json(
-            &dir.join(MARKER),
-            &Marker {
-                command: SHARD_COMMAND.into(),
-                version: env!("CARGO_PKG_VERSION").into(),
-                settings_digest: Some(digest.clone()),
-                replaces: None,
-            },
-        )?;
-        crate::io::checkpoint::save_json(&manifest_path, &manifest)?;
-    } else {
-        if !resume {
-            return Err(Error::invalid(
-                "--shard",
-                format!(
-                    "shard {} of {} was started already: {started_hint}",
-                    spec.index,
-                    folder.dir().display()
-                ),
-            ));
-        }
-        let old: ShardManifest = crate::io::checkpoint::load_json(&manifest_path)?;
-        refuse_foreign_manifest(&manifest_path, &old, &manifest)?;
-    }
-    let points = plan.points()?;
-    let period = Duration::try_from_secs_f64(plan.checkpoint_minutes.max(0.0) * 60.0)
-        .unwrap_or(Duration::MAX);
-    mine.par_iter()
-        .map(|u| {
-            run_replica(
-                folder,
-                spec.index,
-                plan,
-                &points[u.point_index],
-                u,
-                period,
-                report,
-            )
-        })
-        .collect()
-}
-
-/// Refuse to continue the shard of manifest `old` (at `path`) as `new`: another split, plan or binary.
-fn refuse_foreign_manifest(path: &Path, old: &ShardManifest, new: &ShardManifest) -> Result<()> {
-    let refuse = |message: String| Error::Checkpoint {
-        path: path.to_path_buf(),
-        message,
-    };
-    if old.format != MANIFEST_FORMAT {
-        return Err(refuse(format!(
-            "format {:?}, expected {MANIFEST_FORMAT:?}",
-            old.format
-        )));
-    }
-    if (old.shard, old.shards) != (new.shard, new.shards) {
-        return Err(refuse(format!(
-            "shard {}/{}, not {}/{}",
-            old.shard, old.shards, new.shard, new.shards
-        )));
-    }
-    if old.plan_digest != new.plan_digest {
-        return Err(refuse(format!(
-            "a shard of another plan (plan digest {}, this plan {})",
-            old.plan_digest, new.plan_digest
-        )));
-    }
-    if old.commit != new.commit {
-        return Err(refuse(format!(
-            "started by the binary of commit {}, this binary is commit {}: a shard continues with the binary \
-             that started it (its trajectories would differ otherwise); use that binary, or remove {} to run \
-             the shard again",
-            old.commit,
-            new.commit,
-            crate::io::atomic::parent_of(path).display()
-        )));
-    }
-    Ok(())
-}
-
-/// Run (or continue) one replica to `intervals_per_replica` intervals, checkpointing every `period`.
-fn run_replica(
-    folder: &ShardedFolder,
-    shard: usize,
-    plan: &ValidationPlan,
-    point: &PlanPoint,
-    unit: &ReplicaUnit,
-    period: Duration,
-    report: ShardReport<'_>,
-) -> Result<ReplicaResult> {
-    let started = Instant::now();
-    let (label, i) = (&unit.label, unit.replica);
-    let done_path = folder.replica_path(shard, label, i, ".done.json");
-    let checkpoint = folder.replica_path(shard, label, i, ".json");
-    let progress_path = folder.replica_path(shard, label, i, ".partial.json");
-    let seed = plan.replica_seed(unit.point_index, i);
-    let state = StatePoint::new(point.phi, plan.alpha)?;
-    let settings = plan.md_settings(point.structure);
-    let digest = Simulation::settings_digest_of(&state, &point.configuration, &settings, seed);
-    if done_path.exists() {
-        let done: ReplicaResult = crate::io::checkpoint::load_json(&done_path)?;
-        check_result(&done_path, &done, label, i, seed, digest)?;
-        report(&format!("{label} replica {i}: finished already"));
-        return Ok(done);
-    }
-    let point_dir = crate::io::atomic::parent_of(&done_path).to_path_buf();
-    std::fs::create_dir_all(&point_dir).map_err(|e| Error::io(&point_dir, e))?;
-    let (mut sim, before) = if checkpoint.exists() {
-        let sim = Simulation::load_checkpoint_expecting(&checkpoint, digest)?;
-        if sim.seed() != seed {
-            return Err(Error::Checkpoint {
-                path: checkpoint,
-                message: format!(
-                    "checkpoint of seed {}, but the plan gives this replica seed {seed}",
-                    sim.seed()
-                ),
-            });
-        }
-        let before = if progress_path.exists() {
-            let p: ReplicaProgress = crate::io::checkpoint::load_json(&progress_path)?;
-            if (0.0..=crate::md::MINUTES_PER_YEAR * 60.0).contains(&p.wall_seconds) {
-                p.wall_seconds
-            } else {
-                0.0
-            }
-        } else {
-            0.0
-        };
-        report(&format!(
-            "{label} replica {i} (seed {seed}): continuing from its checkpoint at {} intervals",
-            sim.records().len()
-        ));
-        (sim, before)
-    } else {
-        let mut sim = Simulation::new(&state, &point.configuration, &settings, seed)?;
-        report(&format!("{label} replica {i} (seed {seed}): warming up"));
-        sim.warm_up();
-        (sim, 0.0)
-    };
-    let elapsed = || before + started.elapsed().as_secs_f64();
-    let mut log = IntervalLog::create(&folder.replica_log(shard, label, i), &sim)?;
-    let limit = plan.intervals_per_replica();
-    let mut last_save = Instant::now();
-    while sim.records().len() < limit {
-        let n = 5usize.min(limit - sim.records().len());
-        for _ in 0..n {
-            sim.run_interval();
-        }
-        log.append(&sim)?;
-        if sim.records().len() < limit && last_save.elapsed() >= period {
-            sim.save_checkpoint(&checkpoint)?;
-            crate::io::checkpoint::save_json(
-                &progress_path,
-                &ReplicaProgress {
-                    wall_seconds: elapsed(),
-                },
-            )?;
-            last_save = Instant::now();
-        }
-    }
-    let result = ReplicaResult {
-        label: label.clone(),
-        replica: i,
-        seed,
-        settings_digest: digest_hex(digest),
-        commit: crate::BUILD_COMMIT.into(),
-        wall_seconds: elapsed(),
-        results: sim.results(),
-        records: sim.records().to_vec(),
-    };
-    crate::io::checkpoint::save_json(&done_path, &result)?;
-    for stale in [&checkpoint, &progress_path] {
-        if stale.exists() {
-            std::fs::remove_file(stale).map_err(|e| Error::io(stale, e))?;
-        }
-    }
-    report(&format!(
-        "{label} replica {i} (seed {seed}): finished, {limit} intervals"
-    ));
-    Ok(result)
-}
-
 /// Check that a finished replica file is the replica the plan asks for.
-fn check_result(
+pub(super) fn check_result(
     path: &Path,
     r: &ReplicaResult,
     label: &str,
@@ -645,271 +405,6 @@ fn check_result(
         return Err(refuse("its records do not match its results".into()));
     }
     Ok(())
-}
-
-/// Where a shard stands.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum ShardState {
-    /// Every replica of the shard finished.
-    Finished,
-    /// A live process on this machine holds the shard's lock.
-    Running {
-        /// The process.
-        pid: u32,
-    },
-    /// Started, not finished, not running here (interrupted, or running on another machine).
-    Unfinished,
-    /// No folder: never started.
-    Missing,
-}
-
-/// A shard and how many of its replicas finished.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ShardStatus {
-    /// `K`.
-    pub shard: usize,
-    /// Where it stands.
-    pub state: ShardState,
-    /// Replicas finished.
-    pub finished: usize,
-    /// Replicas of the shard.
-    pub replicas: usize,
-}
-
-impl std::fmt::Display for ShardStatus {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let state = match self.state {
-            ShardState::Finished => "finished".to_string(),
-            ShardState::Running { pid } => format!("running (process {pid})"),
-            ShardState::Unfinished => {
-                "unfinished (interrupted, or running on another machine)".to_string()
-            }
-            ShardState::Missing => "missing (never started)".to_string(),
-        };
-        write!(
-            f,
-            "shard {}: {state}, {} of {} replicas finished",
-            self.shard, self.finished, self.replicas
-        )
-    }
-}
-
-/// A merged sharded run.
-#[derive(Debug, Clone)]
-pub struct Merged {
-    /// The plan of the run folder.
-    pub plan: ValidationPlan,
-    /// The points with at least one finished replica, in plan order (stop cause `IntervalLimit` when every
-    /// replica finished, `Interrupted` for a point merged from some of its replicas).
-    pub outcome: ValidationOutcome,
-    /// Every shard `1..=N`.
-    pub shards: Vec<ShardStatus>,
-    /// The interval log of every merged replica: `(label, replica, path in its shard)`.
-    pub logs: Vec<(String, usize, PathBuf)>,
-}
-
-impl Merged {
-    /// Whether every replica of the plan finished.
-    pub fn complete(&self) -> bool {
-        self.shards.iter().all(|s| s.state == ShardState::Finished)
-    }
-}
-
-/// Merge the finished shards of the sharded run `folder` (module docs). Reads only.
-///
-/// # Errors
-/// Not a sharded run folder, no shards, shards of two plans or of another plan than the folder's (named),
-/// shards of different splits, shards run by another binary commit than this one, an unreadable or foreign
-/// replica file.
-pub fn merge(folder: &ShardedFolder) -> Result<Merged> {
-    let plan = folder.load_plan("--merge")?;
-    let dir = folder.dir();
-    let manifests = folder.manifests()?;
-    if manifests.is_empty() {
-        return Err(Error::invalid(
-            "--merge",
-            format!(
-                "{}: no shards to merge (no {}/shards/K/shard.json; shards are run with `validate --resume {} \
-                 --shard K/N`)",
-                dir.display(),
-                dir.display(),
-                dir.display()
-            ),
-        ));
-    }
-    let mut plans: Vec<(String, Vec<usize>)> = Vec::new();
-    for m in &manifests {
-        match plans.iter_mut().find(|(d, _)| *d == m.plan_digest) {
-            Some((_, shards)) => shards.push(m.shard),
-            None => plans.push((m.plan_digest.clone(), vec![m.shard])),
-        }
-    }
-    let list = |shards: &[usize]| {
-        shards
-            .iter()
-            .map(usize::to_string)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    if plans.len() > 1 {
-        let groups: Vec<String> = plans
-            .iter()
-            .map(|(d, s)| format!("shards {} (plan digest {d})", list(s)))
-            .collect();
-        return Err(Error::invalid(
-            "--merge",
-            format!(
-                "{} holds shards of {} plans: {}; a merge combines the shards of one plan only",
-                dir.display(),
-                plans.len(),
-                groups.join(" and ")
-            ),
-        ));
-    }
-    let want = digest_hex(plan.digest());
-    if plans[0].0 != want {
-        return Err(Error::invalid(
-            "--merge",
-            format!(
-                "shards {} of {} are of another plan (plan digest {}) than the folder's plan.toml ({want})",
-                list(&plans[0].1),
-                dir.display(),
-                plans[0].0
-            ),
-        ));
-    }
-    let count = manifests[0].shards;
-    if let Some(m) = manifests.iter().find(|m| m.shards != count) {
-        return Err(Error::invalid(
-            "--merge",
-            format!(
-                "{}: shard {} is {}/{} but shard {} is {}/{count}; the shards of one folder share N",
-                dir.display(),
-                m.shard,
-                m.shard,
-                m.shards,
-                manifests[0].shard,
-                manifests[0].shard
-            ),
-        ));
-    }
-    if let Some(m) = manifests.iter().find(|m| m.commit != crate::BUILD_COMMIT) {
-        return Err(Error::invalid(
-            "--merge",
-            format!(
-                "shard {} of {} was run by the binary of commit {}, this binary is commit {}: merge with the \
-                 binary that ran the shards (a merge only combines trajectories of one code)",
-                m.shard,
-                dir.display(),
-                m.commit,
-                crate::BUILD_COMMIT
-            ),
-        ));
-    }
-    let all = units(&plan)?;
-    ShardSpec { index: 1, count }.check_units(all.len(), "--merge")?;
-    let points = plan.points()?;
-    let mut found: Vec<Vec<Option<ReplicaResult>>> = vec![vec![None; plan.replicas]; points.len()];
-    let mut finished = vec![0usize; count + 1];
-    let mut assigned = vec![0usize; count + 1];
-    for (u, unit) in all.iter().enumerate() {
-        let k = ShardSpec::of_unit(u, count);
-        assigned[k] += 1;
-        let path = folder.replica_path(k, &unit.label, unit.replica, ".done.json");
-        if !path.exists() {
-            continue;
-        }
-        let point = &points[unit.point_index];
-        let seed = plan.replica_seed(unit.point_index, unit.replica);
-        let state = StatePoint::new(point.phi, plan.alpha)?;
-        let digest = Simulation::settings_digest_of(
-            &state,
-            &point.configuration,
-            &plan.md_settings(point.structure),
-            seed,
-        );
-        let r: ReplicaResult = crate::io::checkpoint::load_json(&path)?;
-        check_result(&path, &r, &unit.label, unit.replica, seed, digest)?;
-        if r.records.len() != plan.intervals_per_replica() {
-            return Err(Error::Checkpoint {
-                path,
-                message: format!(
-                    "{} intervals, the plan gives each replica {}",
-                    r.records.len(),
-                    plan.intervals_per_replica()
-                ),
-            });
-        }
-        finished[k] += 1;
-        found[unit.point_index][unit.replica] = Some(r);
-    }
-    let shards = (1..=count)
-        .map(|k| {
-            let sdir = folder.shard_dir(k);
-            let state = if finished[k] == assigned[k] {
-                ShardState::Finished
-            } else if !sdir.exists() {
-                ShardState::Missing
-            } else {
-                match RunLock::check_free(&sdir) {
-                    Err(Error::Locked { pid, .. }) => ShardState::Running { pid },
-                    _ => ShardState::Unfinished,
-                }
-            };
-            ShardStatus {
-                shard: k,
-                state,
-                finished: finished[k],
-                replicas: assigned[k],
-            }
-        })
-        .collect();
-    let mut outcomes: Vec<PointOutcome> = Vec::new();
-    let mut logs = Vec::new();
-    for (j, point) in points.iter().enumerate() {
-        let present: Vec<&ReplicaResult> = found[j].iter().flatten().collect();
-        if present.is_empty() {
-            continue;
-        }
-        let results: Vec<Results> = present.iter().map(|r| r.results.clone()).collect();
-        let records: Vec<&[IntervalRecord]> =
-            present.iter().map(|r| r.records.as_slice()).collect();
-        let seeds: Vec<u64> = present.iter().map(|r| r.seed).collect();
-        let stop = if present.len() == plan.replicas {
-            StopCause::IntervalLimit
-        } else {
-            StopCause::Interrupted
-        };
-        let wall = present.iter().map(|r| r.wall_seconds).fold(0.0, f64::max);
-        outcomes.push(outcome_of(
-            &plan,
-            point,
-            &results,
-            &records,
-            &seeds,
-            stop,
-            Duration::try_from_secs_f64(wall).unwrap_or_default(),
-        )?);
-        for r in present {
-            let u = j * plan.replicas + r.replica;
-            logs.push((
-                point.label.clone(),
-                r.replica,
-                folder.replica_log(ShardSpec::of_unit(u, count), &point.label, r.replica),
-            ));
-        }
-    }
-    let wall_seconds = outcomes.iter().map(|p| p.wall_seconds).sum();
-    Ok(Merged {
-        plan,
-        outcome: ValidationOutcome {
-            mode: Mode::Full,
-            points: outcomes,
-            wall_seconds,
-        },
-        shards,
-        logs,
-    })
 }
 
 #[cfg(test)]

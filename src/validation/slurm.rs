@@ -1,7 +1,7 @@
 //! Slurm batch scripts for a sharded validation ([`super::shard`]): a job array with one task per shard, each
 //! continuing its shard (`validate --resume DIR --shard $SLURM_ARRAY_TASK_ID/N`, so that a requeued or
 //! preempted task picks up its checkpoints), and a merge job that runs when every task succeeded
-//! (`sbatch --dependency=afterok:<array job>`). Pure text: the command line writes the files and calls `sbatch`.
+//! (`sbatch --dependency=afterok:<array job>`). The scripts are pure text; [`submit`] calls `sbatch`.
 
 use crate::error::{Error, Result};
 use std::path::Path;
@@ -156,6 +156,47 @@ pub fn merge_script(binary: &Path, dir: &Path, settings: &SlurmSettings) -> Stri
 /// The job id in the output of `sbatch --parsable` (`ID` or `ID;CLUSTER`).
 pub fn parsable_job_id(output: &str) -> Option<u64> {
     output.trim().split(';').next()?.trim().parse().ok()
+}
+
+/// Whether `sbatch` can be run here (`sbatch --version` succeeds).
+pub fn sbatch_installed() -> bool {
+    std::process::Command::new("sbatch")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Submit `script` with `sbatch --parsable` and the `extra` arguments; returns the job id. `by_hand`, the
+/// command that submits the scripts by hand, is named in the errors.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `--submit`: `sbatch` cannot be run, or it failed (its output quoted).
+pub fn submit(extra: &[String], script: &Path, by_hand: &str) -> Result<u64> {
+    let out = std::process::Command::new("sbatch")
+        .arg("--parsable")
+        .args(extra)
+        .arg(script)
+        .output()
+        .map_err(|e| {
+            Error::invalid(
+                "--submit",
+                format!("cannot run sbatch ({e}); is Slurm installed? The scripts are written: {by_hand}"),
+            )
+        })?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    match parsable_job_id(&text) {
+        Some(id) if out.status.success() => Ok(id),
+        _ => Err(Error::invalid(
+            "--submit",
+            format!(
+                "sbatch {} failed ({}): {}{}",
+                script.display(),
+                out.status,
+                text.trim(),
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
+        )),
+    }
 }
 
 #[cfg(test)]

@@ -430,8 +430,25 @@ fn command_refuses_existing_folder_and_resumes_bitwise() {
 
 #[test]
 fn adaptive_stop_and_results_shape() {
-    use grancasimir::md::simulation::{StopReason, StopRule};
-    let mut sim = small(0.4, 0.8, 40.0, &short_settings(), 2);
+    use grancasimir::md::SeriesStatistics;
+    use grancasimir::study::replica::{ReplicaHooks, ReplicaSet, StopCause, StopRule};
+    /// Counts the intervals run and watches `F_x` on every intruder.
+    struct Watch(u64);
+    impl ReplicaHooks for Watch {
+        fn round(&mut self, _: &ReplicaSet, ran: u64) -> grancasimir::Result<()> {
+            self.0 += ran;
+            Ok(())
+        }
+        fn watched(&self, set: &ReplicaSet) -> Vec<SeriesStatistics> {
+            set.sims()[0]
+                .results()
+                .forces
+                .iter()
+                .map(|f| f.force_x)
+                .collect()
+        }
+    }
+    let sim = small(0.4, 0.8, 40.0, &short_settings(), 2);
     let rule = StopRule {
         min_intervals: 1,
         max_intervals: 3,
@@ -439,10 +456,12 @@ fn adaptive_stop_and_results_shape() {
         target_error: Some(1e-12),
         time_budget: None,
     };
-    let mut seen = 0;
-    let reason = sim.run_adaptive(rule, |_| seen += 1);
-    assert_eq!(reason, StopReason::MaxIntervals);
-    assert_eq!(seen, 3);
+    let mut set = ReplicaSet::new(vec![sim]);
+    let mut watch = Watch(0);
+    let reason = set.run(&rule, &mut watch).unwrap();
+    assert_eq!(reason, StopCause::IntervalLimit);
+    assert_eq!(watch.0, 3);
+    let sim = set.into_sims().remove(0);
     let r = sim.results();
     assert_eq!(r.forces.len(), 2);
     assert_eq!(r.forces[0].force_x.samples, 3);
