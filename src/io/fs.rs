@@ -1,6 +1,6 @@
 //! The file system, for every module of the library: each call names the path in its error
 //! ([`Error::Io`](crate::Error)), so that no caller has to remember to. Writes of whole files go through
-//! [`write`], which is atomic ([`crate::io::atomic::write_atomic`]).
+//! [`write()`], which is atomic ([`crate::io::atomic::write_atomic`]).
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};

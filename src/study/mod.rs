@@ -15,7 +15,7 @@
 //! * [`reproduce`]: every theory figure and table of SSW12, one file per figure or table.
 //! * [`replica`]: the one replica runner (checkpoints, resume, interval logs, stop rule) of every study that runs
 //!   MD: [`md`] (an MD run and its folder), [`validate`] (theory against MD: plan runs, shards, merges, Slurm
-//!   scripts); [`bench`]: the engine's speed and the machine's memory latency.
+//!   scripts); [`mod@bench`]: the engine's speed and the machine's memory latency.
 //! * [`parse`]: the text forms of settings values (`60x60`, `d=30`, `a,b`), shared by the command line and the
 //!   bindings.
 
