@@ -361,9 +361,10 @@ mod tests {
     #[test]
     fn every_shipped_configuration_is_built_in_and_parses() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/configs");
-        let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
+        let mut on_disk: Vec<String> = crate::io::fs::read_dir(&dir)
             .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
             .filter(|name| name.ends_with(".toml"))
             .map(|name| format!("data/configs/{name}"))
             .collect();

@@ -4,6 +4,7 @@
 //! the replica runner, [`crate::study::replica`]).
 
 use crate::error::Error;
+use crate::io::csv_out::utc_now;
 use crate::io::folder::RunFolderGuard;
 use crate::study::progress::Progress;
 use crate::validation::report::{build_report, markdown, write_report, Provenance};
@@ -37,31 +38,6 @@ pub fn this_command() -> String {
         "{} (grancasimir built at commit {})",
         std::env::args().collect::<Vec<_>>().join(" "),
         crate::BUILD_COMMIT
-    )
-}
-
-/// UTC date and time from the system clock (civil calendar from days since the epoch).
-pub fn utc_now() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    let days = (secs / 86_400) as i64;
-    let rem = secs % 86_400;
-    // Howard Hinnant's civil_from_days.
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!(
-        "{year:04}-{month:02}-{day:02} {:02}:{:02} UTC",
-        rem / 3600,
-        (rem % 3600) / 60
     )
 }
 

@@ -425,6 +425,9 @@ fn command_refuses_existing_folder_and_resumes_bitwise() {
     };
     assert_eq!(rows(&straight), rows(&killed));
     assert_eq!(rows(&straight).len(), 4);
+    // intervals.csv and structure.csv of a fresh run (and of a resumed one) load as pandas would read them.
+    assert!(crate::csv_files::check_every_csv_in(&straight) >= 2);
+    assert!(crate::csv_files::check_every_csv_in(&killed) >= 2);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -53,6 +53,8 @@ fn quick_validation_writes_a_report_with_verdicts() {
     ] {
         assert!(report.contains(needle), "report lacks {needle}:\n{report}");
     }
+    // forces.csv, structure-phi*.csv, triples.csv, triple-intruders.csv and every replica's interval log.
+    assert!(crate::csv_files::check_every_csv_in(&out) >= 5);
     let csv = std::fs::read_to_string(out.join("forces.csv")).unwrap();
     let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
     assert!(
