@@ -5,6 +5,9 @@
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
+/// The open file that [`open`], [`open_append`] and [`create`] return.
+pub use std::fs::File;
+
 /// The whole file as text.
 ///
 /// # Errors

@@ -115,7 +115,7 @@ pub struct MdOutcome {
 /// The trajectory writer of one replica: frames at interval boundaries.
 struct TrajectoryWriter {
     path: PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
+    file: std::io::BufWriter<crate::io::fs::File>,
     every: usize,
     intruders: Vec<([f64; 2], f64)>,
 }

@@ -3,7 +3,7 @@
 //! Each study takes validated settings (plain structs, no clap), computes with [`crate::theory`], returns typed
 //! results (named row structs, never rows read back by position), and writes its files through [`crate::io`] and
 //! [`crate::plot`]. The studies are silent: progress goes through [`progress::Progress`] (the command line
-//! draws it on a terminal), and printing is left to [`crate::cli`], which turns its flags into these settings and
+//! draws it on a terminal), and printing is left to the command line (`src/cli`), which turns its flags into these settings and
 //! calls one study per command. The tests, the benchmarks and the Python bindings call the studies directly.
 //!
 //! * [`model`]: the state point, model switches and tabulated pressure of a configuration file (shared by the

@@ -1,5 +1,5 @@
 //! Progress of a long study, reported to whoever runs it: the studies stay silent, the command line draws a bar
-//! on a terminal ([`crate::cli`]), tests and bindings pass [`Silent`].
+//! on a terminal, tests and bindings pass [`Silent`].
 
 /// A receiver of progress: a stage of `total` steps begins, steps are done, the stage ends. Called from worker
 /// threads, hence `Sync`.

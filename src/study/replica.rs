@@ -99,7 +99,7 @@ impl StopRule {
 #[derive(Debug)]
 pub struct IntervalLog {
     path: PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
+    file: std::io::BufWriter<crate::io::fs::File>,
     written: usize,
 }
 
