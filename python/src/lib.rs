@@ -9,9 +9,9 @@
 //! Units (the library's reduced units): lengths in the small-disk radius r, temperatures in T_0, forces in T_0/r,
 //! 2D pressures in T_0/r^2, wavenumbers in 1/r, MD time in r sqrt(m/T_0).
 
-use grancasimir::study::md as md_study;
 use grancasimir::config::{ConfigFile, StateOverrides};
 use grancasimir::md::{IntervalRecord, KickSchedule, Simulation};
+use grancasimir::study::md as md_study;
 use grancasimir::study::model::{ModelOverrides, ModelSwitches, Resolved};
 use grancasimir::study::parse::{self, Named};
 use grancasimir::study::progress::Silent;
@@ -20,8 +20,8 @@ use grancasimir::study::{field, phase};
 use grancasimir::theory::casimir::{self, IntruderForce, PressureTable};
 use grancasimir::theory::maps::phase::{InterfacePoint, Plane};
 use grancasimir::theory::{
-    DrivenFluid, EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, ModelOptions, Normalisation,
-    TransportModel,
+    DrivenFluid, EquationOfStateModel, GeometryRule, KDependence, MeanFreePath, ModelOptions,
+    Normalisation, TransportModel,
 };
 use grancasimir::{Configuration, Error, Intruder, StatePoint};
 use numpy::ndarray::{Array2, Array3};

@@ -12,6 +12,16 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+/// The first lines of a `validate` replica's interval log: seed, disk count, units, then the columns.
+pub fn validate_log_header(sim: &Simulation) -> String {
+    format!(
+        "# grancasimir validate, seed {}, N = {}; forces on the intruders in T_0/r\n{}\n",
+        sim.seed(),
+        sim.engine().disk_count(),
+        log_columns(sim)
+    )
+}
+
 pub use crate::study::replica::StopCause;
 
 /// The MD measurements of one point (replicas combined).
@@ -392,14 +402,10 @@ pub fn run_point(
         let period = f.period;
         set = set
             .with_checkpoints(f.replica_checkpoints(&point.label, seeds.len()), period)
-            .with_logs(&f.log_paths(&point.label, seeds.len())?, |sim| {
-                format!(
-                    "# grancasimir validate, seed {}, N = {}; forces on the intruders in T_0/r\n{}\n",
-                    sim.seed(),
-                    sim.engine().disk_count(),
-                    log_columns(sim)
-                )
-            })?;
+            .with_logs(
+                &f.log_paths(&point.label, seeds.len())?,
+                validate_log_header,
+            )?;
     }
     let rule = match mode {
         Mode::Quick => StopRule {

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::io::folder::{Marker, RunLock, MARKER};
 use crate::md::Simulation;
 use crate::state_point::StatePoint;
-use crate::study::replica::{load_checkpoint, log_columns, ReplicaHooks, ReplicaSet, StopRule};
+use crate::study::replica::{load_checkpoint, ReplicaHooks, ReplicaSet, StopRule};
 use crate::validation::plan::{PlanPoint, ValidationPlan};
 use rayon::prelude::*;
 use std::path::Path;
@@ -220,14 +220,10 @@ fn run_replica(
     set = set
         .with_chunk(5)
         .with_checkpoints(vec![checkpoint.clone()], period)
-        .with_logs(&[folder.replica_log(shard, label, i)], |sim| {
-            format!(
-                "# grancasimir validate, seed {}, N = {}; forces on the intruders in T_0/r\n{}\n",
-                sim.seed(),
-                sim.engine().disk_count(),
-                log_columns(sim)
-            )
-        })?;
+        .with_logs(
+            &[folder.replica_log(shard, label, i)],
+            crate::validation::run::validate_log_header,
+        )?;
     let elapsed = || before + started.elapsed().as_secs_f64();
     let mut hooks = ProgressFile {
         path: &progress_path,
