@@ -492,7 +492,8 @@ fn structure<'py>(
             .collect()
     });
     let d = PyDict::new(py);
-    for (c, name) in structure_study::COLUMNS.iter().enumerate() {
+    // The CSV's columns after its leading `phi` are the values of a row, in order.
+    for (c, name) in structure_study::COLUMNS[1..].iter().enumerate() {
         let column: Vec<f64> = rows.iter().map(|r| r[c]).collect();
         d.set_item(*name, PyArray1::from_vec(py, column))?;
     }
