@@ -7,7 +7,7 @@ use crate::md::SeriesStatistics;
 use crate::state_point::StatePoint;
 use crate::theory::casimir::pair_force_at;
 use crate::theory::maps::curves::{ModelVariant, MODEL_VARIANTS};
-use crate::theory::{DrivenFluid, GeometryRule, ModelOptions};
+use crate::theory::{DrivenFluid, EquationOfStateModel, GeometryRule, ModelOptions};
 use crate::validation::plan::ValidationPlan;
 use crate::validation::run::PointOutcome;
 use serde::Serialize;
@@ -145,7 +145,7 @@ pub struct StructureVariantFit {
 
 /// The theory variants put against the MD structure factors: the default model and each switch that changes
 /// the structure factors (docs/theory.md section 3 for the Sonine correction, the kick noise of the temperature
-/// equation in section 4).
+/// equation in section 4, the equation of state of section 2.1).
 pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
     vec![
         ("default", ModelOptions::default()),
@@ -171,12 +171,33 @@ pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
                 ..ModelOptions::default()
             },
         ),
+        (
+            "Luding EOS",
+            ModelOptions {
+                equation_of_state: EquationOfStateModel::Luding,
+                ..ModelOptions::default()
+            },
+        ),
+        (
+            "kick-T noise + Luding EOS",
+            ModelOptions {
+                kick_temperature_noise: true,
+                equation_of_state: EquationOfStateModel::Luding,
+                ..ModelOptions::default()
+            },
+        ),
     ]
 }
 
 /// Names of [`structure_variants`], in order.
-pub const STRUCTURE_VARIANTS: [&str; 4] =
-    ["default", "kick-T noise", "Sonine", "kick-T noise + Sonine"];
+pub const STRUCTURE_VARIANTS: [&str; 6] = [
+    "default",
+    "kick-T noise",
+    "Sonine",
+    "kick-T noise + Sonine",
+    "Luding EOS",
+    "kick-T noise + Luding EOS",
+];
 
 /// Width of the logarithmic bins in `ln k` over which MD shells are averaged.
 pub const STRUCTURE_BIN_WIDTH: f64 = 0.1;
