@@ -36,6 +36,12 @@ pub struct Args {
     /// Event queue.
     #[arg(long, value_enum, default_value_t = QueueKind::Calendar)]
     pub queue: QueueKind,
+    /// Packing fractions of the scaling series, comma-separated (default 0.66).
+    #[arg(long, value_delimiter = ',', default_value = "0.66")]
+    pub phi: Vec<f64>,
+    /// Restitution of every system (default 0.8; 1 runs elastic disks without driving).
+    #[arg(long, default_value_t = 0.8)]
+    pub alpha: f64,
     /// Sizes of the scaling series (default 1000, 3000, 10000, 30000, 100000; quick: 1000, 10000, 30000).
     #[arg(long, value_delimiter = ',')]
     pub sizes: Option<Vec<usize>>,
@@ -62,7 +68,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         (50.0, 300.0)
     };
-    let systems = systems(args.sizes.as_deref(), args.quick, args.reference_only)?;
+    let systems = systems(
+        args.sizes.as_deref(),
+        args.quick,
+        args.reference_only,
+        &args.phi,
+        args.alpha,
+    )?;
     eprintln!(
         "# machine: {}; load average {}; schedule {}, kick rate {} per Enskog collision time, one thread",
         cpu_model().unwrap_or_else(|| "unknown processor".to_string()),
@@ -77,8 +89,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     println!("n,phi,alpha,collisions,cpu_seconds,collisions_per_cpu_second");
     let mut rates: Vec<(usize, f64, f64)> = Vec::new();
-    for (phi, l) in systems {
-        let r = median_row(phi, l, &settings, spans, args.repeat, args.verbose)?;
+    for system in systems {
+        let r = median_row(system, &settings, spans, args.repeat, args.verbose)?;
         println!(
             "{},{},{},{},{:.4},{:.0}",
             r.n,

@@ -2,7 +2,8 @@
 //!
 //! Systems: the reference system (L = 200, R = 10, two intruders D = 30 apart on y = L/2, alpha = 0.8, one kick
 //! per disk per Enskog collision time, per-disk schedule) at phi = 0.24 and 0.66, then a scaling series at
-//! phi = 0.66 with the same intruder pair and the box side scaled so that N = 1000 ... 100000. Each system is
+//! phi = 0.66 (or the packing fractions asked for, at the restitution asked for: alpha = 1 runs elastic disks
+//! without driving) with the same intruder pair and the box side scaled so that N = 1000 ... 100000. Each system is
 //! warmed up (not timed), then timed over a fixed number of collisions per disk. CPU time is the thread's
 //! run time from /proc/thread-self/schedstat (in nanoseconds, but the kernel advances it at scheduler ticks, 4 ms
 //! on the project machines: below 1 % of the 0.2-80 s timed spans; else utime + stime from
@@ -31,16 +32,31 @@ pub struct Row {
     pub cpu_seconds: f64,
 }
 
+/// One system of a benchmark: packing fraction, restitution and box side (r).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct System {
+    /// Packing fraction of the free area.
+    pub phi: f64,
+    /// Restitution (1: elastic, no driving).
+    pub alpha: f64,
+    /// Box side (r).
+    pub box_side: f64,
+}
+
 /// Time one system: warm-up `warm` collisions per disk, then `timed` collisions per disk.
 pub fn time_system(
-    phi: f64,
-    box_side: f64,
+    system: System,
     settings: &MdSettings,
     warm: f64,
     timed: f64,
     verbose: bool,
 ) -> anyhow::Result<Row> {
-    let point = StatePoint::new(phi, 0.8)?;
+    let System {
+        phi,
+        alpha,
+        box_side,
+    } = system;
+    let point = StatePoint::new(phi, alpha)?;
     let geometry = Configuration::reference_pair(box_side, 10.0, 30.0)?;
     let mut sim = Simulation::new(&point, &geometry, settings, 7)?;
     let n = sim.engine().disk_count();
@@ -64,7 +80,7 @@ pub fn time_system(
     Ok(Row {
         n,
         phi,
-        alpha: 0.8,
+        alpha,
         collisions: engine.counters().disk_collisions - start_collisions,
         cpu_seconds: cpu,
     })
@@ -76,20 +92,46 @@ pub fn box_side_for(n: usize, phi: f64) -> f64 {
     (n as f64 * pi / phi + 2.0 * pi * 100.0).sqrt()
 }
 
-/// The systems `(phi, box side)` of a benchmark: the two reference systems (unless `sizes` are given without
-/// `reference_only`), then the scaling series at phi = 0.66 (`sizes`, or the default series; none with
-/// `reference_only`). Every size is checked before any is timed: the range, then the memory it needs.
+/// The systems of a benchmark: the two reference systems at phi = 0.24 and 0.66 (unless `sizes` are given
+/// without `reference_only`), then the scaling series at each packing fraction of `phis` (`sizes`, or the
+/// default series; none with `reference_only`), all at restitution `alpha`. Every packing fraction, the
+/// restitution and every size are checked before any system is timed: the ranges, then the memory each needs.
 ///
 /// # Errors
-/// A size outside 1000..=1e8 disks, or one whose memory is not available (named `--sizes`).
+/// A packing fraction outside (0, 0.8] (`--phi`), a restitution outside (0, 1] (`--alpha`), a size outside
+/// 1000..=1e8 disks, or one whose memory is not available (named `--sizes`).
 pub fn systems(
     sizes: Option<&[usize]>,
     quick: bool,
     reference_only: bool,
-) -> crate::Result<Vec<(f64, f64)>> {
-    let mut systems: Vec<(f64, f64)> = Vec::new();
+    phis: &[f64],
+    alpha: f64,
+) -> crate::Result<Vec<System>> {
+    if let Some(&phi) = phis
+        .iter()
+        .find(|p| !(p.is_finite() && **p > 0.0 && **p <= 0.8))
+    {
+        return Err(crate::Error::out_of_range(
+            "--phi",
+            phi,
+            "0 < phi <= 0.8 (the initial lattice of the engine stops there)",
+        ));
+    }
+    if !(alpha.is_finite() && alpha > 0.0 && alpha <= 1.0) {
+        return Err(crate::Error::out_of_range(
+            "--alpha",
+            alpha,
+            "0 < alpha <= 1 (1: elastic disks without driving)",
+        ));
+    }
+    let system = |phi: f64, box_side: f64| System {
+        phi,
+        alpha,
+        box_side,
+    };
+    let mut systems: Vec<System> = Vec::new();
     if sizes.is_none() || reference_only {
-        systems.extend([(0.24, 200.0), (0.66, 200.0)]);
+        systems.extend([system(0.24, 200.0), system(0.66, 200.0)]);
     }
     if reference_only {
         return Ok(systems);
@@ -102,7 +144,9 @@ pub fn systems(
         None if quick => vec![1000, 10000, 30000],
         None => vec![1000, 3000, 10000, 30000, 100000],
     };
-    systems.extend(sizes.iter().map(|&n| (0.66, box_side_for(n, 0.66))));
+    for &phi in phis {
+        systems.extend(sizes.iter().map(|&n| system(phi, box_side_for(n, phi))));
+    }
     Ok(systems)
 }
 
@@ -136,8 +180,7 @@ fn check_sizes(s: &[usize]) -> crate::Result<()> {
 /// # Errors
 /// As [`time_system`].
 pub fn median_row(
-    phi: f64,
-    box_side: f64,
+    system: System,
     settings: &MdSettings,
     (warm, timed): (f64, f64),
     repeat: usize,
@@ -145,7 +188,7 @@ pub fn median_row(
 ) -> anyhow::Result<Row> {
     let mut rows = Vec::new();
     for _ in 0..repeat.max(1) {
-        rows.push(time_system(phi, box_side, settings, warm, timed, verbose)?);
+        rows.push(time_system(system, settings, warm, timed, verbose)?);
     }
     rows.sort_by(|a, b| {
         (a.collisions as f64 / a.cpu_seconds).total_cmp(&(b.collisions as f64 / b.cpu_seconds))
@@ -153,40 +196,27 @@ pub fn median_row(
     Ok(rows[rows.len() / 2])
 }
 
-/// The speed bar of the MD engine (3 million collisions per CPU-second on both reference systems, cost per
-/// collision flat within 30 % from N = 1000 to 100000), checked against the rows `(n, phi, rate)` measured.
+/// The size bar of the MD engine (docs/md-engine.md, "Performance"): the cost per collision at N = 100000
+/// within 2x of the one at N = 1000, for each packing fraction of the rows `(n, phi, rate)` measured that has
+/// both ends of the series (a ratio measured in one run, so that the machine's day does not count).
 pub fn bar_summary(rates: &[(usize, f64, f64)]) -> Vec<String> {
-    const BAR: f64 = 3.0e6;
+    const SIZE_BAR: f64 = 2.0;
+    let mut phis: Vec<f64> = rates.iter().map(|r| r.1).collect();
+    phis.sort_by(f64::total_cmp);
+    phis.dedup();
     let mut lines = Vec::new();
-    // The two reference systems come first and are at L = 200 (N = 3008 and 8271).
-    let reference: Vec<_> = rates
-        .iter()
-        .filter(|(n, phi, _)| (*phi == 0.24 && *n == 3008) || (*phi == 0.66 && *n == 8271))
-        .collect();
-    if !reference.is_empty() {
-        let text: Vec<String> = reference
-            .iter()
-            .map(|(n, phi, r)| format!("{:.2} M (N = {n}, phi = {phi})", r / 1e6))
-            .collect();
-        let met = reference.iter().all(|(_, _, r)| *r >= BAR);
-        lines.push(format!(
-            "# bar: >= 3 M collisions per CPU-second on the reference systems: {} -> {}",
-            text.join(", "),
-            if met { "met" } else { "not met" }
-        ));
-    }
-    let small = rates.iter().find(|(n, phi, _)| *n <= 1100 && *phi == 0.66);
-    let large = rates
-        .iter()
-        .find(|(n, phi, _)| *n >= 90_000 && *phi == 0.66);
-    if let (Some(s), Some(l)) = (small, large) {
-        let ratio = s.2 / l.2;
-        lines.push(format!(
-            "# bar: cost per collision N = {} -> {}: x{ratio:.2} (flat within 30 % means <= 1.30) -> {}",
-            s.0,
-            l.0,
-            if ratio <= 1.3 { "met" } else { "not met" }
-        ));
+    for phi in phis {
+        let small = rates.iter().find(|(n, p, _)| *n <= 1100 && *p == phi);
+        let large = rates.iter().find(|(n, p, _)| *n >= 90_000 && *p == phi);
+        if let (Some(s), Some(l)) = (small, large) {
+            let ratio = s.2 / l.2;
+            lines.push(format!(
+                "# bar: cost per collision at phi = {phi}, N = {} -> {}: x{ratio:.2} (within 2x means <= {SIZE_BAR:.2}) -> {}",
+                s.0,
+                l.0,
+                if ratio <= SIZE_BAR { "met" } else { "not met" }
+            ));
+        }
     }
     lines
 }
@@ -282,24 +312,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bar_summary_reads_the_reference_rows_and_the_scaling_ratio() {
+    fn bar_summary_gives_the_size_ratio_of_each_packing_fraction() {
         let rows = [
             (3008, 0.24, 3.1e6),
             (8271, 0.66, 2.0e6),
             (1000, 0.66, 4.0e6),
             (100000, 0.66, 3.2e6),
+            (1000, 0.24, 3.0e6),
+            (100000, 0.24, 0.5e6),
         ];
         let lines = bar_summary(&rows);
-        assert_eq!(lines.len(), 2);
+        assert_eq!(lines.len(), 2, "{lines:?}");
         assert!(
-            lines[0].contains("3.10 M (N = 3008") && lines[0].ends_with("not met"),
-            "{}",
-            lines[0]
+            lines[0].contains("phi = 0.24")
+                && lines[0].contains("x6.00")
+                && lines[0].ends_with("not met")
         );
         assert!(
-            lines[1].contains("x1.25") && lines[1].ends_with("-> met"),
-            "{}",
-            lines[1]
+            lines[1].contains("phi = 0.66")
+                && lines[1].contains("x1.25")
+                && lines[1].ends_with("-> met")
         );
         assert!(bar_summary(&[(1000, 0.66, 1.0)]).is_empty());
     }
