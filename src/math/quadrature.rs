@@ -4,7 +4,7 @@
 //! fixed rules).
 //!
 //! The `quadrature` crate (0.1.2) silently replaces non-finite integrand values by zero and has no failure flag;
-//! [`integrate_adaptive`] records non-finite values and compares the crate's error estimate with the requested
+//! `integrate_adaptive` records non-finite values and compares the crate's error estimate with the requested
 //! tolerance, and returns an [`Error::Numerical`] when either check fails.
 
 use crate::error::{Error, Result};

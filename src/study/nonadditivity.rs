@@ -151,7 +151,7 @@ fn term_row(term: &str, f: [f64; 2]) -> Vec<String> {
     ]
 }
 
-/// The file [`write`] writes in an output folder.
+/// The file [`write()`] writes in an output folder.
 pub const CSV_FILE: &str = "nonadditivity.csv";
 
 /// Write `result` as CSV to `out` (standard output for `None`): the terms of the comparison, or one row per sweep

@@ -26,7 +26,7 @@ pub const COLUMNS: [&str; 9] = [
     "phi", "k", "s_nn", "s_nt", "s_tt", "s_par", "s_perp", "g", "g_ex",
 ];
 
-/// The file [`write`] writes in an output folder: every packing fraction in one long-format table.
+/// The file [`write()`] writes in an output folder: every packing fraction in one long-format table.
 pub const CSV_FILE: &str = "structure.csv";
 
 /// Settings of the structure study.

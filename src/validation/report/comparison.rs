@@ -114,7 +114,7 @@ pub struct StructureComparison {
     /// `k r < 0.3` and measured errors.
     pub variants: Vec<StructureVariantFit>,
     /// The plan's reference pair from these structure factors ([`crate::validation::from_structure`]), beside the theory
-    /// (filled by [`build_report`]).
+    /// (filled by [`build_report`](crate::validation::report::build_report)).
     pub pair_force: Option<PairFromStructure>,
 }
 
