@@ -337,6 +337,28 @@ mod tests {
     }
 
     #[test]
+    fn systems_run_the_series_at_each_phi_and_check_phi_and_alpha_first() {
+        let s = systems(Some(&[1000, 3000]), false, false, &[0.24, 0.66], 1.0).unwrap();
+        assert_eq!(s.len(), 4, "no reference systems when sizes are given");
+        assert!(s.iter().all(|x| x.alpha == 1.0));
+        assert_eq!((s[0].phi, s[2].phi), (0.24, 0.66));
+        assert!((s[1].box_side - box_side_for(3000, 0.24)).abs() < 1e-12);
+        let r = systems(None, true, true, &[0.66], 0.8).unwrap();
+        assert_eq!(
+            r.iter().map(|x| x.box_side).collect::<Vec<_>>(),
+            [200.0, 200.0]
+        );
+        let e = systems(None, true, false, &[0.85], 0.8)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--phi") && e.contains("0.85"), "{e}");
+        let e = systems(None, true, false, &[0.66], 1.2)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--alpha") && e.contains("1.2"), "{e}");
+    }
+
+    #[test]
     fn memory_latency_is_positive_and_named_per_size() {
         let small = dependent_load_latency(32 << 10, 200_000);
         assert!(small.is_finite() && small > 0.0 && small < 1e3, "{small}");
