@@ -23,7 +23,8 @@ use crate::validation::{RunFolder, ValidationPlan};
 use serde::Deserialize;
 use std::path::Path;
 
-/// A chi^2 lower by more than this (amplitude fitted) is a clear preference for a rule.
+/// A chi^2 lower by more than this (amplitude fitted, MD errors scaled by the best fit's Birge factor) is a clear
+/// preference for a rule.
 pub const CLEAR_PREFERENCE: f64 = 4.0;
 
 /// One MD force on one intruder.
@@ -71,6 +72,14 @@ pub struct RuleFit {
     pub amplitude: (f64, f64),
     /// chi^2 with `A` fitted.
     pub chi2_fitted: f64,
+}
+
+/// The Birge factor of a fit: its chi^2 per degree of freedom (components less the fitted amplitude), at least 1.
+/// Scaling the MD errors by its square root makes the fit's chi^2 equal its degrees of freedom; differences of
+/// chi^2 between rules shrink by the same factor.
+pub fn birge_factor(fit: &RuleFit) -> f64 {
+    let dof = fit.components.saturating_sub(1).max(1) as f64;
+    (fit.chi2_fitted / dof).max(1.0)
 }
 
 /// The theory force on every point under one rule, at the point's `T_s` (T_0/r), in point order.
@@ -322,6 +331,23 @@ pub fn load_sources(sources: &[std::path::PathBuf]) -> Result<Vec<ForcePoint>> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn birge_factor_is_the_fits_chi2_per_degree_of_freedom_and_never_below_one() {
+        let fit = |chi2_fitted: f64| RuleFit {
+            rule: GeometryRule::Normal,
+            components: 68,
+            chi2_physical: 2.0 * chi2_fitted,
+            amplitude: (1.0, 0.1),
+            chi2_fitted,
+        };
+        assert!((birge_factor(&fit(242.3)) - 242.3 / 67.0).abs() < 1e-12);
+        assert_eq!(
+            birge_factor(&fit(30.0)),
+            1.0,
+            "a fit better than its errors is not scaled up"
+        );
+    }
+
     fn point(force: [f64; 2], error: [f64; 2]) -> ForcePoint {
         ForcePoint {
             source: "test".into(),
@@ -515,16 +541,25 @@ impl GeometryComparison {
             .map(|o| o.chi2_fitted - best.chi2_fitted)
             .unwrap_or(0.0);
         let next = others.first().map(|o| o.rule.name()).unwrap_or("none");
-        m.push_str(&if margin > CLEAR_PREFERENCE {
+        let birge = birge_factor(best);
+        let scaled = margin / birge;
+        m.push_str(&format!(
+            "\nWith the amplitude fitted, {} has the lowest chi^2, {margin:.1} below the next rule ({next}). The best \
+             fit has chi^2 = {:.1} for {} degrees of freedom ({birge:.2} per degree): the MD errors do not cover the \
+             scatter about any rule, so they are scaled by sqrt({birge:.2}) (the Birge factor), and the margin \
+             becomes {scaled:.1}. ",
+            best.rule.name(),
+            best.chi2_fitted,
+            best.components.saturating_sub(1),
+        ));
+        m.push_str(&if scaled > CLEAR_PREFERENCE {
             format!(
-                "\nWith the amplitude fitted the MD prefers **{}**: chi^2 lower by {margin:.1} than the next rule \
-                 ({next}); a difference above {CLEAR_PREFERENCE} counts as clear.\n\n",
+                "Above {CLEAR_PREFERENCE}: the MD clearly prefers **{}**.\n\n",
                 best.rule.name()
             )
         } else {
             format!(
-                "\nWith the amplitude fitted the MD does not clearly prefer {} over {next}: chi^2 differ by \
-                 {margin:.1}, at most {CLEAR_PREFERENCE}.\n\n",
+                "At most {CLEAR_PREFERENCE}: the MD does not clearly prefer {} over {next}.\n\n",
                 best.rule.name()
             )
         });
