@@ -1,7 +1,7 @@
 //! The hard-disk equation of state (Verlet–Levesque/Henderson) and its density derivatives
 //! (docs/theory.md sections 2 and 5.1). The pressure is `p = T f(n)` with `f(n) = n Z(phi)`.
 
-use crate::state_point::{contact_value, contact_value_derivative};
+use crate::state_point::contact_value_derivative;
 use crate::theory::options::EquationOfStateModel;
 use std::f64::consts::PI;
 
@@ -68,16 +68,13 @@ impl EquationOfState {
         let mut z = compressibility_factor(phi);
         let mut z1 = compressibility_factor_derivative(phi);
         let mut z2 = compressibility_factor_second_derivative(phi);
-        let mut chi = contact_value(phi);
-        let mut chi1 = contact_value_derivative(phi);
-        if model != EquationOfStateModel::Henderson {
-            let [c, c1, c2] = model.contact_correction(phi);
-            z -= 2.0 * phi * c;
-            z1 -= 2.0 * c + 2.0 * phi * c1;
-            z2 -= 4.0 * c1 + 2.0 * phi * c2;
-            chi -= c;
-            chi1 -= c1;
-        }
+        // Henderson's correction is zero, so its closed forms pass unchanged.
+        let [c, c1, c2] = model.contact_correction(phi);
+        z -= 2.0 * phi * c;
+        z1 -= 2.0 * c + 2.0 * phi * c1;
+        z2 -= 4.0 * c1 + 2.0 * phi * c2;
+        let chi = model.contact_value(phi);
+        let chi1 = contact_value_derivative(phi) - c1;
         EquationOfState {
             packing_fraction: phi,
             number_density: n,
@@ -102,6 +99,7 @@ impl EquationOfState {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::state_point::contact_value;
 
     /// Central differences with step h = 1e-5 have truncation error ~ h^2 f''' ~ 1e-9 and rounding ~ 1e-11.
     const FINITE_DIFFERENCE_TOLERANCE: f64 = 1e-7;

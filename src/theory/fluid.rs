@@ -9,7 +9,7 @@ use crate::theory::equation_of_state::EquationOfState;
 use crate::theory::hydrodynamics::LinearHydrodynamics;
 pub use crate::theory::hydrodynamics::StructureFactors;
 use crate::theory::options::{EquationOfStateModel, MeanFreePath, ModelOptions};
-use crate::theory::transport::{Transport, TransportCoefficients};
+use crate::theory::transport::Transport;
 use std::f64::consts::PI;
 
 /// Multiplicative factors applied to the kinematic transport coefficients, for sensitivity studies
@@ -161,8 +161,8 @@ impl DrivenFluid {
         let m = point.disk_mass();
         let eos = EquationOfState::of_model(phi, r, options.equation_of_state);
         // Section 2.1: the collision frequency is proportional to chi, so with another equation of state than
-        // Henderson's (the state point's) omega scales by chi/chi_H and, at given xi, T_0 by (chi_H/chi)^(2/3).
-        let henderson = options.equation_of_state == EquationOfStateModel::Henderson;
+        // Henderson's (the state point's) omega scales by chi/chi_H and, at given xi, T_0 by (chi_H/chi)^(2/3);
+        // for Henderson's the ratio is exactly 1.
         let chi_ratio = eos.contact_value / point.contact_value();
         let n = eos.number_density;
         // Section 2: the Sonine factor multiplies the cooling rate; with xi given, T_0 scales as factor^{-2/3}.
@@ -172,19 +172,12 @@ impl DrivenFluid {
             1.0
         };
         let temperature = match point.driving() {
-            Driving::Strength(_) if henderson => {
-                point.mean_field_temperature() * sonine_factor.powf(-2.0 / 3.0)
-            }
             Driving::Strength(_) => {
                 point.mean_field_temperature() * (sonine_factor * chi_ratio).powf(-2.0 / 3.0)
             }
             Driving::Temperature(t) => t,
         };
-        let omega = if henderson {
-            point.enskog_collision_frequency(temperature)
-        } else {
-            point.enskog_collision_frequency(temperature) * chi_ratio
-        };
+        let omega = point.enskog_collision_frequency(temperature) * chi_ratio;
         let cooling_rate = point.cooling_prefactor() * omega * sonine_factor;
         // Section 2: mean free path and cutoff r* = max(2r, l).
         let mean_free_path = match options.mean_free_path {
@@ -193,13 +186,10 @@ impl DrivenFluid {
         };
         let cutoff_length = mean_free_path.max(2.0 * r);
         // Section 3.2, with the sensitivity factors.
-        let mut transport = if henderson {
-            options.transport.coefficients(phi, temperature, r, m)
-        } else {
+        let mut transport =
             options
                 .transport
-                .with_contact_value(phi, eos.contact_value, temperature, r, m)
-        };
+                .with_contact_value(phi, eos.contact_value, temperature, r, m);
         transport.kinematic_viscosity *= scaling.kinematic_viscosity;
         transport.longitudinal_viscosity *= scaling.longitudinal_viscosity;
         transport.thermal_diffusivity *= scaling.thermal_diffusivity;
