@@ -120,7 +120,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
     check_plot_paths(&settings.plot)?;
     let resolved = settings.model.resolve(&settings.config)?;
-    args.output.prepare(&study::csv_files(CSV_STEM))?;
+    args.output.prepare(&crate::study::suffixed_names(
+        CSV_STEM,
+        &study::CSV_SUFFIXES,
+    ))?;
     let output = study::execute_with(&settings, &resolved, &TerminalProgress::new())?;
     print_summary(&output);
     println!("points (|F| in T_0/r, angle from +x in degrees):");

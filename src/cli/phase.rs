@@ -150,7 +150,10 @@ impl Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
     check_plot_paths(&settings.plot)?;
-    args.output.prepare(&study::csv_files(CSV_STEM))?;
+    args.output.prepare(&crate::study::suffixed_names(
+        CSV_STEM,
+        &study::CSV_SUFFIXES,
+    ))?;
     let output = study::execute_with(&settings, &TerminalProgress::new())?;
     let (px, py, pf) = settings.plane.parameters();
     let slice = &output.slice;

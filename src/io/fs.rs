@@ -16,14 +16,6 @@ pub fn read_to_string(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
 }
 
-/// The whole file as bytes.
-///
-/// # Errors
-/// The file cannot be read.
-pub fn read(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| Error::io(path, e))
-}
-
 /// The file as text, or `None` where it does not exist.
 ///
 /// # Errors
@@ -101,14 +93,6 @@ pub fn remove_dir_all(path: &Path) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
         Err(e) => Err(Error::io(path, e)),
     }
-}
-
-/// Rename `from` to `to` (atomic within one file system).
-///
-/// # Errors
-/// The rename fails (named by `from`).
-pub fn rename(from: &Path, to: &Path) -> Result<()> {
-    std::fs::rename(from, to).map_err(|e| Error::io(from, e))
 }
 
 /// The metadata of `path`, following links; `None` where nothing is there.

@@ -423,11 +423,6 @@ pub const CSV_SUFFIXES: [&str; 4] = [
     "-trajectories.csv",
 ];
 
-/// The names of the CSV files written under the prefix `stem` (inside an output folder).
-pub fn csv_files(stem: &str) -> Vec<String> {
-    CSV_SUFFIXES.iter().map(|s| format!("{stem}{s}")).collect()
-}
-
 fn write_csv_files(
     settings: &FieldSettings,
     output: &FieldOutput,

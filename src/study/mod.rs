@@ -43,6 +43,11 @@ pub fn with_suffix(prefix: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
+/// The file names `stem` + each of `suffixes` (the files a study writes under one prefix in an output folder).
+pub fn suffixed_names(stem: &str, suffixes: &[&str]) -> Vec<String> {
+    suffixes.iter().map(|s| format!("{stem}{s}")).collect()
+}
+
 /// The error and its causes, `: `-separated, leaving out a cause whose text the message already contains
 /// (the crate's own errors name their source in their message, as `I/O error on PATH: SOURCE`): what the binary
 /// prints after `error: ` and the Python bindings raise.

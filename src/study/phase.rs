@@ -496,11 +496,6 @@ pub fn write(settings: &PhaseSettings, output: &PhaseOutput) -> anyhow::Result<V
 /// `-surface.csv`.
 pub const CSV_SUFFIXES: [&str; 3] = ["-grid.csv", "-interface.csv", "-surface.csv"];
 
-/// The names of the CSV files written under the prefix `stem` (inside an output folder).
-pub fn csv_files(stem: &str) -> Vec<String> {
-    CSV_SUFFIXES.iter().map(|s| format!("{stem}{s}")).collect()
-}
-
 fn write_csv_files(
     settings: &PhaseSettings,
     output: &PhaseOutput,
