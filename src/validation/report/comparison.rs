@@ -110,7 +110,7 @@ pub struct StructureComparison {
     pub max_relative_deviation_hydrodynamic: [f64; 5],
     /// Standard errors of `md`, per bin (`None`: not measured, e.g. a run recorded before errors were).
     pub md_error: Vec<[Option<f64>; 5]>,
-    /// Per theory variant of [`STRUCTURE_VARIANTS`]: `chi^2` of each structure factor over the bins with
+    /// Per theory variant of [`structure_variants`]: `chi^2` of each structure factor over the bins with
     /// `k r < 0.3` and measured errors.
     pub variants: Vec<StructureVariantFit>,
     /// The plan's reference pair from these structure factors ([`crate::validation::from_structure`]), beside the theory
@@ -135,7 +135,7 @@ pub struct PairFromStructure {
 /// One theory variant against the MD structure factors of a point.
 #[derive(Debug, Clone, Serialize)]
 pub struct StructureVariantFit {
-    /// The variant's name ([`STRUCTURE_VARIANTS`]).
+    /// The variant's name ([`structure_variants`]).
     pub name: String,
     /// `chi^2` of `[S_nn/n, S_nT/T, S_TT n/T^2, S_par/T, S_perp/T]` over the bins with `k r < 0.3`.
     pub chi2: [f64; 5],
@@ -188,16 +188,6 @@ pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
         ),
     ]
 }
-
-/// Names of [`structure_variants`], in order.
-pub const STRUCTURE_VARIANTS: [&str; 6] = [
-    "default",
-    "kick-T noise",
-    "Sonine",
-    "kick-T noise + Sonine",
-    "Luding EOS",
-    "kick-T noise + Luding EOS",
-];
 
 /// Width of the logarithmic bins in `ln k` over which MD shells are averaged.
 pub const STRUCTURE_BIN_WIDTH: f64 = 0.1;
