@@ -215,7 +215,7 @@ impl PyStatePoint {
 ///
 /// Model(model="full", normalisation="physical", subtract_equilibrium=True, kick_t_noise=False,
 ///       mean_free_path="mean-speed", transport="elastic-enskog", sonine=False, geometry="normal",
-///       eos="henderson")
+///       eos="henderson", density_heat_flux=False)
 ///
 /// * model: "full" (g_ex(k), default) or "small-k" (only G2/k^2);
 /// * normalisation: "physical" (d^2k/(2 pi)^2, default) or "literal" (Eq. (2) as printed, pi^2 times larger);
@@ -228,7 +228,9 @@ impl PyStatePoint {
 /// * eos: the equation of state, "henderson" (default, SSW12's) or "luding" (docs/theory.md 2.1; `--eos`);
 /// * geometry: how pressure becomes a force on several intruders (docs/theory.md 6.5): "normal" (default,
 ///   pressure along each surface normal), "frames" (SSW12's chords averaged over orientations) or "axis"
-///   (SSW12's chords along x and y: the paper's Eq. (2) and every reference value of section 7).
+///   (SSW12's chords along x and y: the paper's Eq. (2) and every reference value of section 7);
+/// * density_heat_flux: couple the driven transport sets' density-gradient heat flux q = -mu grad n (default
+///   False; docs/theory.md 3.4; `--density-heat-flux`).
 #[pyclass(name = "Model", module = "grancasimir", frozen, from_py_object)]
 #[derive(Clone)]
 struct PyModel {
@@ -240,7 +242,7 @@ impl PyModel {
     #[new]
     #[pyo3(signature = (model = "full", normalisation = "physical", subtract_equilibrium = true,
         kick_t_noise = false, mean_free_path = "mean-speed", transport = "elastic-enskog", sonine = false,
-        geometry = "normal", eos = "henderson"))]
+        geometry = "normal", eos = "henderson", density_heat_flux = false))]
     fn new(
         model: &str,
         normalisation: &str,
@@ -251,6 +253,7 @@ impl PyModel {
         sonine: bool,
         geometry: &str,
         eos: &str,
+        density_heat_flux: bool,
     ) -> PyResult<Self> {
         Ok(PyModel {
             options: ModelOptions {
@@ -263,6 +266,7 @@ impl PyModel {
                 sonine_correction: sonine,
                 geometry: parse_named::<GeometryRule>("geometry", geometry)?,
                 equation_of_state: parse_named::<EquationOfStateModel>("eos", eos)?,
+                density_heat_flux,
             },
         })
     }
@@ -306,6 +310,11 @@ impl PyModel {
     fn sonine(&self) -> bool {
         self.options.sonine_correction
     }
+    /// Whether the density-gradient heat flux of the transport set is coupled.
+    #[getter]
+    fn density_heat_flux(&self) -> bool {
+        self.options.density_heat_flux
+    }
     /// Geometry rule: "normal", "frames" or "axis".
     #[getter]
     fn geometry(&self) -> String {
@@ -327,7 +336,8 @@ impl PyModel {
     fn __repr__(&self) -> String {
         format!(
             "Model(model={:?}, normalisation={:?}, subtract_equilibrium={}, kick_t_noise={}, \
-             mean_free_path={:?}, transport={:?}, sonine={}, geometry={:?}, eos={:?})",
+             mean_free_path={:?}, transport={:?}, sonine={}, geometry={:?}, eos={:?}, \
+             density_heat_flux={})",
             self.model(),
             self.normalisation(),
             py_bool(self.options.subtract_equilibrium),
@@ -336,7 +346,8 @@ impl PyModel {
             self.transport(),
             py_bool(self.options.sonine_correction),
             self.geometry(),
-            self.eos()
+            self.eos(),
+            py_bool(self.options.density_heat_flux)
         )
     }
 }

@@ -48,6 +48,20 @@ def test_sign_change_and_small_k_values():
     assert math.isclose(gc.pair_force(pair, 0.66, 0.8, model=small_k), -0.03549, rel_tol=REFERENCE_RELATIVE)
 
 
+def test_density_heat_flux():
+    # docs/theory.md section 9.13: the reference pair at 0.66 with the dense driven set, without and with mu.
+    driven = gc.Model(transport="garzo-chamorro-vega-reyes")
+    coupled = gc.Model(transport="garzo-chamorro-vega-reyes", density_heat_flux=True)
+    assert coupled.density_heat_flux and not driven.density_heat_flux
+    assert "density_heat_flux=True" in repr(coupled)
+    assert coupled.describe().endswith(" density_heat_flux=true")
+    pair = gc.Configuration.reference_pair()
+    assert math.isclose(gc.pair_force(pair, 0.66, 0.8, model=driven), 0.0403589, rel_tol=REFERENCE_RELATIVE)
+    assert math.isclose(gc.pair_force(pair, 0.66, 0.8, model=coupled), 0.0451617, rel_tol=REFERENCE_RELATIVE)
+    # mu = 0 for the elastic set: the switch changes nothing there.
+    assert gc.pair_force(pair, 0.66, 0.8, model=gc.Model(density_heat_flux=True)) == gc.pair_force(pair, 0.66, 0.8)
+
+
 def test_luding_equation_of_state():
     # docs/theory.md section 2.1: Luding's Z at phi = 0.659734 and the reference pair at 0.66 (tests/it/theory.rs).
     luding = gc.Model(eos="luding")

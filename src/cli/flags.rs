@@ -43,6 +43,10 @@ pub struct ModelSwitchFlags {
     /// garzo-chamorro-vega-reyes (dense driven; docs/theory.md 3.4).
     #[arg(long, value_enum)]
     pub transport: Option<TransportModel>,
+    /// Couple the driven transport sets' density-gradient heat flux q = -mu grad n into the hydrodynamics
+    /// (docs/theory.md 3.4; default off; no effect with elastic-enskog, whose mu is zero).
+    #[arg(long)]
+    pub density_heat_flux: bool,
 }
 
 impl ModelSwitchFlags {
@@ -57,6 +61,7 @@ impl ModelSwitchFlags {
             geometry: self.geometry,
             eos: self.eos,
             transport: self.transport,
+            density_heat_flux: self.density_heat_flux,
         }
     }
 }
@@ -119,6 +124,10 @@ pub struct FluidFlags {
     /// garzo-chamorro-vega-reyes (dense driven; docs/theory.md 3.4).
     #[arg(long, value_enum)]
     pub transport: Option<TransportModel>,
+    /// Couple the driven transport sets' density-gradient heat flux q = -mu grad n into the hydrodynamics
+    /// (docs/theory.md 3.4; default off; no effect with elastic-enskog, whose mu is zero).
+    #[arg(long)]
+    pub density_heat_flux: bool,
     /// Apply the Sonine correction (1 + 3 a_2/16) to the cooling rate (default off).
     #[arg(long)]
     pub sonine: bool,
@@ -142,6 +151,7 @@ impl FluidFlags {
             transport: self.transport,
             sonine: self.sonine,
             eos: self.eos,
+            density_heat_flux: self.density_heat_flux,
         }
     }
 }

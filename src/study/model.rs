@@ -37,6 +37,8 @@ pub struct ModelSwitches {
     pub eos: Option<EquationOfStateModel>,
     /// Transport-coefficient set (docs/theory.md 3.2 and 3.4).
     pub transport: Option<TransportModel>,
+    /// Couple the density-gradient heat flux of the transport set (docs/theory.md 3.4; default off).
+    pub density_heat_flux: bool,
 }
 
 impl ModelSwitches {
@@ -66,6 +68,9 @@ impl ModelSwitches {
         if let Some(transport) = self.transport {
             options.transport = transport;
         }
+        if self.density_heat_flux {
+            options.density_heat_flux = true;
+        }
         options
     }
 
@@ -85,6 +90,7 @@ impl ModelSwitches {
             geometry: Some(options.geometry),
             eos: Some(options.equation_of_state),
             transport: Some(options.transport),
+            density_heat_flux: options.density_heat_flux,
         }
     }
 }

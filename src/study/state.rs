@@ -36,6 +36,8 @@ pub struct FluidSettings {
     pub sonine: bool,
     /// Equation of state (docs/theory.md section 2.1).
     pub eos: Option<EquationOfStateModel>,
+    /// Couple the density-gradient heat flux of the transport set (docs/theory.md section 3.4; default off).
+    pub density_heat_flux: bool,
 }
 
 impl FluidSettings {
@@ -64,6 +66,9 @@ impl FluidSettings {
         }
         if let Some(eos) = self.eos {
             options.equation_of_state = eos;
+        }
+        if self.density_heat_flux {
+            options.density_heat_flux = true;
         }
         options
     }

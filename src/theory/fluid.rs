@@ -186,8 +186,8 @@ impl DrivenFluid {
         };
         let cutoff_length = mean_free_path.max(2.0 * r);
         // Sections 3.2 and 3.4, with the sensitivity factors. The hydrodynamics takes eta, kappa and lambda of
-        // the set; its mu is reported but not coupled into M_Tn (section 3.4: without the noise that would
-        // balance it, the structure factors would not tend to local equilibrium at large k).
+        // the set; its mu enters M_Tn only with the switch `density_heat_flux` (section 3.4: with the noise of
+        // section 4.2 the structure factors then do not tend to local equilibrium at large k).
         let mut transport = options.transport.coefficients(&TransportState {
             packing_fraction: phi,
             restitution: point.restitution(),
@@ -234,6 +234,11 @@ impl DrivenFluid {
             disk_mass: m,
             cooling_rate,
             density_cooling: 2.0 * cooling_rate * g_n * t / n,
+            density_heat_diffusivity: if options.density_heat_flux {
+                transport.density_heat_diffusivity
+            } else {
+                0.0
+            },
             pressure_coupling: t * f / n,
             isothermal_coupling: t * f1 / (m * n),
             thermal_coupling: f / (m * n),
@@ -264,7 +269,27 @@ impl DrivenFluid {
             0.0
         };
         let f2 = eos.second_derivative;
-        let equilibrium_plateau = 0.5 * t * f2 * n / f1;
+        // Section 5.2: the plateau g_eq that g tends to at large k, (1/2) T f'' n/f' at local equilibrium; with
+        // the density-gradient heat flux the large-k limit of section 3.4, f' S_nT + (1/2) T f'' S_nn there.
+        let equilibrium_plateau = if hydrodynamics.density_heat_diffusivity != 0.0 {
+            let (s_nn, s_nt) = hydrodynamics.large_k_limit();
+            if !s_nn.is_finite() {
+                return Err(Error::numerical(
+                    "driven fluid",
+                    format!(
+                        "with density_heat_flux the state at phi = {phi}, alpha = {} is unstable at large k: \
+                         D_T c1 - (mu/n) c2 = {} must be positive (docs/theory.md section 3.4)",
+                        point.restitution(),
+                        hydrodynamics.thermal_diffusivity * hydrodynamics.isothermal_coupling
+                            - hydrodynamics.density_heat_diffusivity
+                                * hydrodynamics.thermal_coupling
+                    ),
+                ));
+            }
+            f1 * s_nt + 0.5 * t * f2 * s_nn
+        } else {
+            0.5 * t * f2 * n / f1
+        };
         // Section 5.3: G2 = T S2 [ (1/2) f'' - (2/3) g_n f'/n ].
         let integrand_amplitude = t * density_amplitude * eos.slaved_bracket();
         Ok(DrivenFluid {

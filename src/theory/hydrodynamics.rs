@@ -19,6 +19,9 @@ pub struct LinearHydrodynamics {
     pub cooling_rate: f64,
     /// `A = 2 gamma_0 omega g_n T/n` (energy area / time).
     pub density_cooling: f64,
+    /// `2 mu/(d n) = mu/n` (energy area^2 / time): the density-gradient heat flux `q = -mu grad n` coupled into
+    /// `M_Tn = A + (mu/n) k^2` (switch `density_heat_flux`, section 3.4); zero when it is off.
+    pub density_heat_diffusivity: f64,
     /// `P = 2 T f/(d n) = T f/n` in 2D (energy).
     pub pressure_coupling: f64,
     /// `c1 = T f'/(m n)` (area / time^2).
@@ -61,6 +64,26 @@ impl LinearHydrodynamics {
         3.0 * self.cooling_rate + self.thermal_diffusivity * k * k
     }
 
+    /// `M_Tn(k) = A + (mu/n) k^2` (section 4.4; the second term only with `density_heat_flux`).
+    fn density_temperature_coupling(&self, k: f64) -> f64 {
+        self.density_cooling + self.density_heat_diffusivity * k * k
+    }
+
+    /// The limits `(S_nn, S_nT)` of the closed forms as `k -> infinity` (section 3.4): with `mu/n = 0` local
+    /// equilibrium, `(n/f', 0)`; with the density-gradient heat flux the temperature is slaved to the density
+    /// at large k, `delta T = -(mu/n)/D_T delta n`, and `S_nn = T D_T/(m (D_T c1 - (mu/n) c2))`,
+    /// `S_nT = -(mu/n)/D_T S_nn`. Infinite if `D_T c1 <= (mu/n) c2` (the state is then unstable at large k).
+    pub fn large_k_limit(&self) -> (f64, f64) {
+        let d = self.thermal_diffusivity;
+        let mu = self.density_heat_diffusivity;
+        let w = d * self.isothermal_coupling - mu * self.thermal_coupling;
+        if w <= 0.0 {
+            return (f64::INFINITY, f64::NEG_INFINITY);
+        }
+        let s_nn = self.temperature * d / (self.disk_mass * w);
+        (s_nn, -mu / d * s_nn)
+    }
+
     /// Longitudinal momentum noise `Q_l = 2 T nu_l k^2/(m n) + xi^2/n` (section 4.2).
     pub fn longitudinal_noise(&self, k: f64) -> f64 {
         2.0 * self.temperature * self.longitudinal_viscosity * k * k
@@ -93,7 +116,7 @@ impl LinearHydrodynamics {
         let re = |x: f64| c64::new(x, 0.0);
         let mut m = Mat::<c64>::zeros(3, 3);
         m[(0, 2)] = ik(n);
-        m[(1, 0)] = re(self.density_cooling);
+        m[(1, 0)] = re(self.density_temperature_coupling(k));
         m[(1, 1)] = re(self.temperature_relaxation(k));
         m[(1, 2)] = ik(self.pressure_coupling);
         m[(2, 0)] = ik(self.isothermal_coupling);
@@ -120,7 +143,7 @@ impl LinearHydrodynamics {
     /// The closed-form solution of section 4.5 (the fast path). Valid for `k > 0`.
     pub fn structure_factors(&self, k: f64) -> StructureFactors {
         let n = self.number_density;
-        let a = self.density_cooling;
+        let a = self.density_temperature_coupling(k);
         let b = self.temperature_relaxation(k);
         let p = self.pressure_coupling;
         let c1 = self.isothermal_coupling;

@@ -164,6 +164,10 @@ pub struct ModelOptions {
     /// Equation of state (`eos` in TOML): `henderson` (default) or `luding` (section 2.1).
     #[serde(rename = "eos")]
     pub equation_of_state: EquationOfStateModel,
+    /// Couple the transport set's density-gradient heat flux `q = -mu grad n` into the hydrodynamics, with the
+    /// plateau `g_eq` taken as the model's own large-k limit (default false; section 3.4). Changes nothing with
+    /// the elastic set, whose `mu` is zero.
+    pub density_heat_flux: bool,
 }
 
 impl Default for ModelOptions {
@@ -178,6 +182,7 @@ impl Default for ModelOptions {
             sonine_correction: false,
             geometry: GeometryRule::Normal,
             equation_of_state: EquationOfStateModel::Henderson,
+            density_heat_flux: false,
         }
     }
 }
@@ -185,9 +190,16 @@ impl Default for ModelOptions {
 impl ModelOptions {
     /// One line describing the switches, for `#` header lines of output files.
     pub fn describe(&self) -> String {
+        // The density-gradient heat flux is named only when it is on, so that the model lines of every output
+        // written before the switch existed still read as what they are.
+        let density_heat_flux = if self.density_heat_flux {
+            " density_heat_flux=true"
+        } else {
+            ""
+        };
         format!(
             "model={:?} normalisation={:?} subtract_equilibrium={} kick_t_noise={} mean_free_path={:?} \
-             transport={:?} sonine_correction={} geometry={} eos={}",
+             transport={:?} sonine_correction={} geometry={} eos={}{}",
             self.k_dependence,
             self.normalisation,
             self.subtract_equilibrium,
@@ -196,7 +208,8 @@ impl ModelOptions {
             self.transport,
             self.sonine_correction,
             self.geometry.name(),
-            self.equation_of_state.name()
+            self.equation_of_state.name(),
+            density_heat_flux
         )
     }
 }

@@ -26,9 +26,10 @@ pub struct Transport {
     /// output so that the default outputs are unchanged.
     #[serde(skip_serializing_if = "is_zero")]
     pub density_heat_conductivity: f64,
-    /// `2 mu/(d n) = mu/n` in 2D (energy area / time), what `M_Tn` would gain per `k^2` if mu were coupled
-    /// into the hydrodynamics; it is not (docs/theory.md section 3.4: without its noise the structure factors
-    /// would miss local equilibrium at large k). Zero for the elastic set, and then not serialised.
+    /// `2 mu/(d n) = mu/n` in 2D (energy area^2 / time), what `M_Tn` gains per `k^2` when mu is coupled into
+    /// the hydrodynamics, which only the switch `density_heat_flux` does (docs/theory.md section 3.4: with the
+    /// noise of section 4.2 the structure factors then miss local equilibrium at large k). Zero for the
+    /// elastic set, and then not serialised.
     #[serde(skip_serializing_if = "is_zero")]
     pub density_heat_diffusivity: f64,
 }

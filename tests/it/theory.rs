@@ -718,8 +718,8 @@ fn driven_transport_set_reduces_to_the_elastic_one_and_keeps_the_closed_forms() 
         }
         let f = fluid_with(phi, 0.8, driven);
         assert!(f.transport().density_heat_conductivity > 0.0);
-        // mu is reported, not coupled (docs/theory.md 3.4): at large k the structure factors still tend to
-        // local equilibrium, g_ex -> 0, as with the elastic set.
+        // Without density_heat_flux mu is reported, not coupled (docs/theory.md 3.4): at large k the structure
+        // factors still tend to local equilibrium, g_ex -> 0, as with the elastic set.
         let far = f.excess_integrand(100.0);
         assert!(far.abs() < 1e-4, "g_ex(k r = 100) = {far}");
         for i in 0..=20 {
@@ -738,6 +738,128 @@ fn driven_transport_set_reduces_to_the_elastic_one_and_keeps_the_closed_forms() 
             }
         }
     }
+}
+
+/// The density-gradient heat flux (docs/theory.md 3.4, switch `density_heat_flux`): with the driven set at
+/// alpha = 0.8 it enters M_Tn = A + (mu/n) k^2, the closed forms still match the generic Lyapunov solver, the
+/// structure factors tend to the slaved large-k limit S_nT = -(mu/n)/D_T S_nn (not local equilibrium), the
+/// plateau g_eq follows that limit so that g_ex still vanishes at large k, and the k -> 0 amplitudes do not move;
+/// with mu = 0 (alpha = 1, or the elastic set) the switch changes nothing.
+#[test]
+fn density_heat_flux_couples_mu_and_moves_the_plateau_to_the_large_k_limit() {
+    use grancasimir::theory::TransportModel;
+    assert!(!ModelOptions::default().density_heat_flux);
+    let driven = ModelOptions {
+        transport: TransportModel::GarzoChamorroVegaReyes,
+        ..Default::default()
+    };
+    let coupled = ModelOptions {
+        density_heat_flux: true,
+        ..driven
+    };
+    for phi in [0.24, 0.66] {
+        let (off, on) = (fluid_with(phi, 0.8, driven), fluid_with(phi, 0.8, coupled));
+        let h = on.hydrodynamics();
+        let mu = on.transport().density_heat_diffusivity;
+        assert!(mu > 0.0);
+        assert_eq!(h.density_heat_diffusivity, mu);
+        assert_eq!(off.hydrodynamics().density_heat_diffusivity, 0.0);
+        for i in 0..=20 {
+            let k = 1e-3 * 10f64.powf(4.0 * i as f64 / 20.0);
+            let (a, b) = (
+                on.structure_factors(k),
+                on.structure_factors_lyapunov(k).unwrap(),
+            );
+            for (x, y, name) in [
+                (a.s_nn, b.s_nn, "s_nn"),
+                (a.s_nt, b.s_nt, "s_nt"),
+                (a.s_tt, b.s_tt, "s_tt"),
+                (a.s_par, b.s_par, "s_par"),
+            ] {
+                assert_rel(x, y, SOLVER_AGREEMENT, name);
+            }
+        }
+        // Large k: the slaved limit, a plateau of S_nT that local equilibrium does not have.
+        let (s_nn, s_nt) = h.large_k_limit();
+        let far = on.structure_factors(1e4);
+        assert_rel(far.s_nn, s_nn, 1e-6, "s_nn(k r = 1e4)");
+        assert_rel(far.s_nt, s_nt, 1e-6, "s_nt(k r = 1e4)");
+        assert_rel(s_nt / s_nn, -mu / h.thermal_diffusivity, 1e-12, "S_nT/S_nn");
+        let n = on.state_point().number_density();
+        let f1 = on.equation_of_state().first_derivative;
+        assert!(
+            s_nn > n / f1 * 1.01,
+            "S_nn plateau {s_nn} against n/f' = {}",
+            n / f1
+        );
+        assert!(on.equilibrium_plateau() != off.equilibrium_plateau());
+        for k in [30.0, 100.0] {
+            let g = on.excess_integrand(k);
+            assert!(
+                g.abs() < 0.02 * on.equilibrium_plateau().abs(),
+                "g_ex(k r = {k}) = {g}"
+            );
+        }
+        assert!(on.excess_integrand(1e4).abs() < 1e-6 * on.equilibrium_plateau().abs());
+        // k -> 0 is untouched: mu k^2 vanishes there.
+        assert_eq!(on.density_amplitude(), off.density_amplitude());
+        assert_eq!(on.integrand_amplitude(), off.integrand_amplitude());
+        // mu = 0: nothing changes.
+        for (x, y) in [
+            (fluid_with(phi, 1.0, driven), fluid_with(phi, 1.0, coupled)),
+            (
+                fluid(phi, 0.8),
+                fluid_with(
+                    phi,
+                    0.8,
+                    ModelOptions {
+                        density_heat_flux: true,
+                        ..Default::default()
+                    },
+                ),
+            ),
+        ] {
+            assert_eq!(x.equilibrium_plateau(), y.equilibrium_plateau());
+            for k in [1e-3, 0.03, 0.3, 3.0] {
+                assert_eq!(x.structure_factors(k), y.structure_factors(k));
+            }
+        }
+    }
+}
+
+/// `--density-heat-flux` through the binary: the force on the reference pair moves with the driven set, the
+/// model line names the switch, and with the elastic set it changes nothing.
+#[test]
+fn density_heat_flux_switch_through_the_binary() {
+    use crate::common::run_cli;
+    let reference = "data/configs/reference.toml";
+    let pair = |extra: &[&str]| {
+        let mut args = vec!["force", reference];
+        args.extend_from_slice(extra);
+        cli_pair_force(&args)
+    };
+    assert_eq!(pair(&[]), pair(&["--density-heat-flux"]));
+    let driven = pair(&["--transport", "garzo-chamorro-vega-reyes"]);
+    let coupled = pair(&[
+        "--transport",
+        "garzo-chamorro-vega-reyes",
+        "--density-heat-flux",
+    ]);
+    // docs/theory.md 9.13: the reference pair at phi = 0.66, +0.04036 without mu and +0.04516 with it.
+    assert!((driven / 0.0403589 - 1.0).abs() < 1e-3, "{driven}");
+    assert!((coupled / 0.0451617 - 1.0).abs() < 1e-3, "{coupled}");
+    let model_line = |extra: &[&str]| {
+        let mut args = vec!["force", reference];
+        args.extend_from_slice(extra);
+        let out = run_cli(&args);
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .find(|l| l.starts_with("model: "))
+            .unwrap()
+            .to_string()
+    };
+    assert!(!model_line(&[]).contains("density_heat_flux"));
+    assert!(model_line(&["--density-heat-flux"]).ends_with(" density_heat_flux=true"));
 }
 
 /// The transport switch through the binary (docs/theory.md 9.5): `--transport` on `state` and `force`, mu in the

@@ -550,3 +550,60 @@ fn contact_estimator_table_of_the_reference_pair() {
         }
     }
 }
+
+/// The structure report's chi^2 per variant (docs/theory.md 3.4 and 9.5): MD structure factors made from one
+/// variant's own theory give that variant chi^2 = 0 below k r = 0.3 and over the crossover 0.3 <= k r < 1, and the
+/// crossover chi^2 of S_nT/T tells the density-gradient heat flux (its plateau -(mu/n)/D_T S_nn) from local
+/// equilibrium.
+#[test]
+fn structure_variants_chi2_separates_the_large_k_plateau() {
+    use grancasimir::md::StructureFactors;
+    use grancasimir::theory::DrivenFluid;
+    use grancasimir::validation::report::{compare_structure_factors, structure_variants};
+    use grancasimir::StatePoint;
+    let (phi, alpha) = (0.24, 0.8);
+    let variants = structure_variants();
+    let (name, options) = variants
+        .iter()
+        .find(|(name, _)| *name == "kick-T noise + driven transport + mu")
+        .unwrap();
+    let state = StatePoint::new(phi, alpha).unwrap();
+    let fluid = DrivenFluid::new(&state, options).unwrap();
+    // One shell per bin of width 0.1 in ln k (ratio 1.2 between shells), from k r = 0.05 to 0.95.
+    let k: Vec<f64> = (0..17).map(|j| 0.05 * 1.2f64.powi(j)).collect();
+    let s: Vec<_> = k.iter().map(|&k| fluid.structure_factors(k)).collect();
+    let rows = |f: &dyn Fn(&grancasimir::theory::StructureFactors) -> f64| -> Vec<f64> {
+        s.iter().map(f).collect()
+    };
+    let structure = StructureFactors {
+        k: k.clone(),
+        density_density: rows(&|s| s.s_nn),
+        density_temperature: rows(&|s| s.s_nt),
+        temperature_temperature: rows(&|s| s.s_tt),
+        longitudinal: rows(&|s| s.s_par),
+        transverse: rows(&|s| s.s_perp),
+        samples: 100,
+        wavevectors: vec![4; k.len()],
+        errors: s
+            .iter()
+            .map(|s| [s.s_nn, s.s_nt, s.s_tt, s.s_par, s.s_perp].map(|v| Some(0.01 * v.abs())))
+            .collect(),
+        decorrelation_samples: vec![None; k.len()],
+    };
+    let comparison = compare_structure_factors(phi, alpha, 1.0, &structure).unwrap();
+    assert_eq!(comparison.variants.len(), variants.len());
+    let fit = |n: &str| comparison.variants.iter().find(|v| v.name == n).unwrap();
+    let own = fit(name);
+    let below = k.iter().filter(|&&k| k < 0.3).count();
+    assert_eq!(own.bins, below);
+    assert_eq!(own.crossover_bins, k.len() - below);
+    assert!(own.chi2.iter().all(|&c| c < 1e-12), "{:?}", own.chi2);
+    assert!(own.crossover_nt_chi2 < 1e-12);
+    // Without mu the crossover sees S_nT -> 0 against the plateau: far off.
+    let local = fit("kick-T noise + driven transport");
+    assert!(
+        local.crossover_nt_chi2 > 1e3 * local.crossover_bins as f64,
+        "{}",
+        local.crossover_nt_chi2
+    );
+}

@@ -143,11 +143,18 @@ pub struct StructureVariantFit {
     pub chi2: [f64; 5],
     /// The bins counted (the degrees of freedom of each `chi^2`).
     pub bins: usize,
+    /// `chi^2` of `S_nT/T` over the bins with `0.3 <= k r < 1` ([`CROSSOVER_K`]), where the structure factors
+    /// cross over to their large-k limit: local equilibrium `S_nT = 0`, or the plateau the density-gradient
+    /// heat flux gives (docs/theory.md section 3.4).
+    pub crossover_nt_chi2: f64,
+    /// The bins counted in `crossover_nt_chi2`.
+    pub crossover_bins: usize,
 }
 
 /// The theory variants put against the MD structure factors: the default model and each switch that changes
 /// the structure factors (docs/theory.md section 3 for the Sonine correction, the kick noise of the temperature
-/// equation in section 4, the equation of state of section 2.1, the driven inelastic transport of section 3.4).
+/// equation in section 4, the equation of state of section 2.1, the driven inelastic transport of section 3.4,
+/// with and without its density-gradient heat flux mu).
 pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
     vec![
         ("default", ModelOptions::default()),
@@ -203,6 +210,23 @@ pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
                 ..ModelOptions::default()
             },
         ),
+        (
+            "driven transport + mu",
+            ModelOptions {
+                transport: TransportModel::GarzoChamorroVegaReyes,
+                density_heat_flux: true,
+                ..ModelOptions::default()
+            },
+        ),
+        (
+            "kick-T noise + driven transport + mu",
+            ModelOptions {
+                kick_temperature_noise: true,
+                transport: TransportModel::GarzoChamorroVegaReyes,
+                density_heat_flux: true,
+                ..ModelOptions::default()
+            },
+        ),
     ]
 }
 
@@ -210,6 +234,8 @@ pub fn structure_variants() -> Vec<(&'static str, ModelOptions)> {
 pub const STRUCTURE_BIN_WIDTH: f64 = 0.1;
 /// Upper end of the hydrodynamic range used for the second deviation measure (1/r).
 pub const HYDRODYNAMIC_K: f64 = 0.3;
+/// Upper end of the crossover range `HYDRODYNAMIC_K <= k r < CROSSOVER_K` of the large-k check (1/r).
+pub const CROSSOVER_K: f64 = 1.0;
 
 /// Names of the five normalised structure factors.
 pub const STRUCTURE_NAMES: [&str; 5] = ["S_nn/n", "S_nT/T", "S_TT n/T^2", "S_par/T", "S_perp/T"];
@@ -310,11 +336,18 @@ pub fn compare_structure_factors(
         let variant = DrivenFluid::new(&state, &options)?;
         let mut chi2 = [0.0; 5];
         let mut counted = 0;
+        let mut crossover_nt_chi2 = 0.0;
+        let mut crossover_bins = 0;
         for ((&k, m), e) in ks.iter().zip(&md).zip(&md_error) {
-            if k >= HYDRODYNAMIC_K || e.iter().any(|e| !e.is_some_and(|e| e > 0.0)) {
+            if k >= CROSSOVER_K || e.iter().any(|e| !e.is_some_and(|e| e > 0.0)) {
                 continue;
             }
             let th = theory_structure(&variant, k, t);
+            if k >= HYDRODYNAMIC_K {
+                crossover_bins += 1;
+                crossover_nt_chi2 += ((m[1] - th[1]) / e[1].unwrap_or(f64::NAN)).powi(2);
+                continue;
+            }
             counted += 1;
             for q in 0..5 {
                 let error = e[q].unwrap_or(f64::NAN);
@@ -325,6 +358,8 @@ pub fn compare_structure_factors(
             name: name.to_string(),
             chi2,
             bins: counted,
+            crossover_nt_chi2,
+            crossover_bins,
         });
     }
     let deviation = |k_max: f64| {

@@ -1,8 +1,8 @@
 //! The Markdown report.
 
 use super::{
-    Provenance, StructureVariantFit, TripleComparison, ValidationReport, HYDRODYNAMIC_K,
-    SSW12_MEAN, SSW12_PHI_C, SSW12_SIGMA, STRUCTURE_NAMES,
+    Provenance, StructureVariantFit, TripleComparison, ValidationReport, CROSSOVER_K,
+    HYDRODYNAMIC_K, SSW12_MEAN, SSW12_PHI_C, SSW12_SIGMA, STRUCTURE_NAMES,
 };
 use crate::md::KickSchedule;
 use crate::validation::plan::ValidationPlan;
@@ -247,15 +247,19 @@ pub fn markdown(
                 s,
                 "\nchi^2 of each theory variant against the MD over the bins with k r < 0.3, with the MD's \
                  standard errors (blocking over samples, docs/md-engine.md, \"Structure-factor errors\"); each \
-                 chi^2 has as many degrees of freedom as bins. The last column names the variant with the lowest \
-                 sum.\n"
+                 chi^2 has as many degrees of freedom as bins. \"supported\" names the variant with the lowest \
+                 sum. The last two columns check the crossover to the large-k limit: the chi^2 of S_nT/T over the \
+                 bins with {HYDRODYNAMIC_K} <= k r < {CROSSOVER_K}, where S_nT tends to 0 at local equilibrium or to \
+                 the plateau -(mu/n)/D_T S_nn that the density-gradient heat flux gives (docs/theory.md section \
+                 3.4).\n"
             );
             let _ = writeln!(
                 s,
-                "| phi | variant | bins | {} | sum | supported |",
+                "| phi | variant | bins | {} | sum | supported | bins {HYDRODYNAMIC_K}-{CROSSOVER_K} | S_nT/T \
+                 {HYDRODYNAMIC_K}-{CROSSOVER_K} |",
                 STRUCTURE_NAMES.join(" | ")
             );
-            let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+            let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
             for c in &report.structure {
                 let total = |v: &StructureVariantFit| v.chi2.iter().sum::<f64>();
                 let best = c
@@ -268,7 +272,7 @@ pub fn markdown(
                     let cells: Vec<String> = v.chi2.iter().map(|x| format!("{x:.1}")).collect();
                     let _ = writeln!(
                         s,
-                        "| {} | {} | {} | {} | {:.1} | {} |",
+                        "| {} | {} | {} | {} | {:.1} | {} | {} | {:.1} |",
                         c.phi,
                         v.name,
                         v.bins,
@@ -278,7 +282,9 @@ pub fn markdown(
                             "yes"
                         } else {
                             ""
-                        }
+                        },
+                        v.crossover_bins,
+                        v.crossover_nt_chi2
                     );
                 }
             }

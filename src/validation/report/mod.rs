@@ -10,7 +10,7 @@ mod write;
 pub use comparison::{
     compare_pair, compare_structure, compare_structure_factors, structure_variants, variants,
     PairComparison, PairFromStructure, StructureComparison, StructureVariantFit, TheoryValue,
-    Variant, HYDRODYNAMIC_K, STRUCTURE_BIN_WIDTH, STRUCTURE_NAMES,
+    Variant, CROSSOVER_K, HYDRODYNAMIC_K, STRUCTURE_BIN_WIDTH, STRUCTURE_NAMES,
 };
 pub use figures::structure_panels;
 pub use markdown::markdown;
