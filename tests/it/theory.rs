@@ -801,6 +801,15 @@ fn density_heat_flux_couples_mu_and_moves_the_plateau_to_the_large_k_limit() {
             );
         }
         assert!(on.excess_integrand(1e4).abs() < 1e-6 * on.equilibrium_plateau().abs());
+        // D_T c1 <= (mu/n) c2 makes the state unstable at large k: a clear error, not a negative S_nn.
+        let error = on
+            .with_transport_scaling(1.0, 1.0, 0.05)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("density_heat_flux") && error.contains("unstable at large k"),
+            "{error}"
+        );
         // k -> 0 is untouched: mu k^2 vanishes there.
         assert_eq!(on.density_amplitude(), off.density_amplitude());
         assert_eq!(on.integrand_amplitude(), off.integrand_amplitude());
