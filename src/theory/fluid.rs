@@ -380,7 +380,8 @@ impl DrivenFluid {
         self.integrand_nt * s.s_nt + self.integrand_nn * s.s_nn
     }
 
-    /// The local-equilibrium plateau `g_eq = (1/2) T f'' n/f'` (energy; section 5.2).
+    /// The plateau `g_eq` that `g` tends to at large k and the force subtracts (energy; section 5.2): the
+    /// local-equilibrium `(1/2) T f'' n/f'`, or with `density_heat_flux` the large-k limit of section 3.4.
     pub fn equilibrium_plateau(&self) -> f64 {
         self.equilibrium_plateau
     }
