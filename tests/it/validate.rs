@@ -606,4 +606,24 @@ fn structure_variants_chi2_separates_the_large_k_plateau() {
         "{}",
         local.crossover_nt_chi2
     );
+    // The crossover figure: one panel per point, the MD and the three variants it names, drawable.
+    for (i, &k) in comparison.k.iter().enumerate() {
+        assert_rel_nt(own.s_nt[i], s[i].s_nt, k);
+    }
+    let panels =
+        grancasimir::validation::report::crossover_panels(std::slice::from_ref(&comparison));
+    assert_eq!(panels.len(), 1);
+    let dir = std::env::temp_dir().join(format!("grancasimir-crossover-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("crossover.png");
+    grancasimir::plot::lines::render(&png, &panels, (800, 640)).unwrap();
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn assert_rel_nt(actual: f64, expected: f64, k: f64) {
+    assert!(
+        (actual - expected).abs() <= 1e-12 * expected.abs(),
+        "S_nT/T at k r = {k}: {actual} against {expected}"
+    );
 }

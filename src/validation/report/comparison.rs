@@ -149,6 +149,8 @@ pub struct StructureVariantFit {
     pub crossover_nt_chi2: f64,
     /// The bins counted in `crossover_nt_chi2`.
     pub crossover_bins: usize,
+    /// The variant's `S_nT/T` at every bin of [`StructureComparison::k`] (for the crossover figure).
+    pub s_nt: Vec<f64>,
 }
 
 /// The theory variants put against the MD structure factors: the default model and each switch that changes
@@ -338,6 +340,10 @@ pub fn compare_structure_factors(
         let mut counted = 0;
         let mut crossover_nt_chi2 = 0.0;
         let mut crossover_bins = 0;
+        let s_nt = ks
+            .iter()
+            .map(|&k| theory_structure(&variant, k, t)[1])
+            .collect();
         for ((&k, m), e) in ks.iter().zip(&md).zip(&md_error) {
             if k >= CROSSOVER_K || e.iter().any(|e| !e.is_some_and(|e| e > 0.0)) {
                 continue;
@@ -360,6 +366,7 @@ pub fn compare_structure_factors(
             bins: counted,
             crossover_nt_chi2,
             crossover_bins,
+            s_nt,
         });
     }
     let deviation = |k_max: f64| {

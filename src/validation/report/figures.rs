@@ -1,6 +1,9 @@
-//! The report's figures: the pair force against phi with the theory variants, and the structure factors.
+//! The report's figures: the pair force against phi with the theory variants, the structure factors, and S_nT
+//! at the crossover to its large-k limit.
 
-use super::{variants, StructureComparison, ValidationReport, STRUCTURE_NAMES};
+use super::{
+    variants, StructureComparison, ValidationReport, CROSSOVER_K, HYDRODYNAMIC_K, STRUCTURE_NAMES,
+};
 use crate::error::Result;
 use crate::plot::lines::{render, LegendPosition, Panel, Scale, Series};
 use crate::theory::casimir::pair_force_at;
@@ -144,6 +147,81 @@ pub fn structure_panels(structure: &[StructureComparison]) -> Vec<Panel> {
                 .with_series(Series::new(format!("{label} theory"), dense, q))
                 .with_series(md_series);
         }
+        panels.push(panel);
+    }
+    panels
+}
+
+/// The theory variants drawn in `crossover.png`: the default, and the driven transport with kick-T noise without
+/// and with the density-gradient heat flux (docs/theory.md section 9.13).
+pub const CROSSOVER_VARIANTS: [&str; 3] = [
+    "default",
+    "kick-T noise + driven transport",
+    "kick-T noise + driven transport + mu",
+];
+
+pub(super) fn crossover_figure(report: &ValidationReport, path: &Path) -> Result<bool> {
+    let panels = crossover_panels(&report.structure);
+    if panels.is_empty() {
+        return Ok(false);
+    }
+    let width = 80 + 720 * panels.len() as u32;
+    render(path, &panels, (width, 640))?;
+    Ok(true)
+}
+
+/// Lower end of `crossover.png`'s k range (1/r): half the hydrodynamic limit, so that the axis resolves the
+/// large-k plateau rather than the small-k rise.
+pub const CROSSOVER_START: f64 = 0.5 * HYDRODYNAMIC_K;
+
+/// The panels of `crossover.png`: per structure point with measured errors, the MD's `S_nT/T` for
+/// `0.15 <= k r < 1` with
+/// its error bars against the variants of [`CROSSOVER_VARIANTS`], on linear axes (the MD crosses zero), with the
+/// edge of the hydrodynamic range `k r = 0.3` marked.
+pub fn crossover_panels(structure: &[StructureComparison]) -> Vec<Panel> {
+    let mut panels = Vec::new();
+    for s in structure {
+        let bins: Vec<usize> = (0..s.k.len())
+            .filter(|&i| {
+                (CROSSOVER_START..CROSSOVER_K).contains(&s.k[i])
+                    && s.md_error.get(i).is_some_and(|e| e[1].is_some())
+            })
+            .collect();
+        if bins.is_empty() {
+            continue;
+        }
+        let md: Vec<(f64, f64)> = bins.iter().map(|&i| (s.k[i], s.md[i][1])).collect();
+        let errors: Vec<f64> = bins
+            .iter()
+            .map(|&i| s.md_error[i][1].unwrap_or(0.0))
+            .collect();
+        let lowest = md.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        let mut panel = Panel::new(
+            format!(
+                "phi = {}: S_nT/T, MD (+- 1 sigma) against theory variants",
+                s.phi
+            ),
+            "k r",
+            "S_nT/T",
+        )
+        .with_scales(Scale::Linear, Scale::Linear)
+        .with_legend(LegendPosition::LowerRight);
+        for (c, name) in CROSSOVER_VARIANTS.iter().enumerate() {
+            if let Some(v) = s.variants.iter().find(|v| v.name == *name) {
+                let curve = bins.iter().map(|&i| (s.k[i], v.s_nt[i])).collect();
+                let series = Series::new(format!("theory: {name}"), curve, c);
+                panel = panel.with_series(if c == 0 { series.dashed() } else { series });
+            }
+        }
+        let edge = vec![(HYDRODYNAMIC_K, lowest.min(0.0)), (HYDRODYNAMIC_K, 0.0)];
+        panel = panel
+            .with_series(Series::new("k r = 0.3", edge, 8).dashed())
+            .with_series(Series::measured(
+                "MD",
+                md,
+                errors,
+                crate::plot::colour::MEASURED[0],
+            ));
         panels.push(panel);
     }
     panels

@@ -289,6 +289,13 @@ pub fn markdown(
                 }
             }
         }
+        if !super::crossover_panels(&report.structure).is_empty() {
+            let _ = writeln!(
+                s,
+                "\n![S_nT/T at the crossover: the MD against the default, the driven transport with kick-T noise, \
+                 and the same with mu](crossover.png)\n"
+            );
+        }
         if report.structure.iter().any(|c| c.pair_force.is_some()) {
             let _ = writeln!(
                 s,

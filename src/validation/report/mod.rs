@@ -12,7 +12,7 @@ pub use comparison::{
     PairComparison, PairFromStructure, StructureComparison, StructureVariantFit, TheoryValue,
     Variant, CROSSOVER_K, HYDRODYNAMIC_K, STRUCTURE_BIN_WIDTH, STRUCTURE_NAMES,
 };
-pub use figures::structure_panels;
+pub use figures::{crossover_panels, structure_panels, CROSSOVER_VARIANTS};
 pub use markdown::markdown;
 pub use triple::{IntruderAdditivity, PairForceUsed, TripleComparison};
 pub use write::{write_report, Provenance};

@@ -1,6 +1,6 @@
 //! The report's files: CSV tables, figures, `report.json` and `report.md` in one folder.
 
-use super::figures::{force_figure, structure_figure};
+use super::figures::{crossover_figure, force_figure, structure_figure};
 use super::markdown::markdown;
 use super::{variants, ValidationReport};
 use crate::error::Result;
@@ -259,6 +259,10 @@ pub fn write_report(
     if !report.structure.is_empty() {
         structure_figure(report, &structure_png)?;
         files.push(structure_png.clone());
+        let crossover_png = dir.join("crossover.png");
+        if crossover_figure(report, &crossover_png)? {
+            files.push(crossover_png);
+        }
     }
     // Per point with intruders: the distribution of the per-interval forces, from the interval logs.
     let folder = crate::validation::run::RunFolder::new(dir, 0.0);
