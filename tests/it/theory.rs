@@ -22,6 +22,25 @@ fn fluid_with(phi: f64, alpha: f64, options: ModelOptions) -> DrivenFluid {
     DrivenFluid::new(&StatePoint::new(phi, alpha).unwrap(), &options).unwrap()
 }
 
+/// The closed forms of section 4.5 against the generic Lyapunov solver at 21 wavenumbers from 1e-3 to 10.
+fn assert_closed_forms_match_lyapunov(f: &DrivenFluid) {
+    for i in 0..=20 {
+        let k = 1e-3 * 10f64.powf(4.0 * i as f64 / 20.0);
+        let (a, b) = (
+            f.structure_factors(k),
+            f.structure_factors_lyapunov(k).unwrap(),
+        );
+        for (x, y, name) in [
+            (a.s_nn, b.s_nn, "s_nn"),
+            (a.s_nt, b.s_nt, "s_nt"),
+            (a.s_tt, b.s_tt, "s_tt"),
+            (a.s_par, b.s_par, "s_par"),
+        ] {
+            assert_rel(x, y, SOLVER_AGREEMENT, name);
+        }
+    }
+}
+
 fn assert_rel(actual: f64, expected: f64, tolerance: f64, what: &str) {
     let rel = (actual - expected).abs() / expected.abs();
     assert!(
@@ -722,21 +741,7 @@ fn driven_transport_set_reduces_to_the_elastic_one_and_keeps_the_closed_forms() 
         // factors still tend to local equilibrium, g_ex -> 0, as with the elastic set.
         let far = f.excess_integrand(100.0);
         assert!(far.abs() < 1e-4, "g_ex(k r = 100) = {far}");
-        for i in 0..=20 {
-            let k = 1e-3 * 10f64.powf(4.0 * i as f64 / 20.0);
-            let (a, b) = (
-                f.structure_factors(k),
-                f.structure_factors_lyapunov(k).unwrap(),
-            );
-            for (x, y, name) in [
-                (a.s_nn, b.s_nn, "s_nn"),
-                (a.s_nt, b.s_nt, "s_nt"),
-                (a.s_tt, b.s_tt, "s_tt"),
-                (a.s_par, b.s_par, "s_par"),
-            ] {
-                assert_rel(x, y, SOLVER_AGREEMENT, name);
-            }
-        }
+        assert_closed_forms_match_lyapunov(&f);
     }
 }
 
@@ -764,21 +769,7 @@ fn density_heat_flux_couples_mu_and_moves_the_plateau_to_the_large_k_limit() {
         assert!(mu > 0.0);
         assert_eq!(h.density_heat_diffusivity, mu);
         assert_eq!(off.hydrodynamics().density_heat_diffusivity, 0.0);
-        for i in 0..=20 {
-            let k = 1e-3 * 10f64.powf(4.0 * i as f64 / 20.0);
-            let (a, b) = (
-                on.structure_factors(k),
-                on.structure_factors_lyapunov(k).unwrap(),
-            );
-            for (x, y, name) in [
-                (a.s_nn, b.s_nn, "s_nn"),
-                (a.s_nt, b.s_nt, "s_nt"),
-                (a.s_tt, b.s_tt, "s_tt"),
-                (a.s_par, b.s_par, "s_par"),
-            ] {
-                assert_rel(x, y, SOLVER_AGREEMENT, name);
-            }
-        }
+        assert_closed_forms_match_lyapunov(&on);
         // Large k: the slaved limit, a plateau of S_nT that local equilibrium does not have.
         let (s_nn, s_nt) = h.large_k_limit();
         let far = on.structure_factors(1e4);
