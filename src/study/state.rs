@@ -212,7 +212,17 @@ pub fn format_table(fluid: &DrivenFluid) -> String {
             t.transverse_correlation_length,
             "r",
         ),
-        ("equilibrium plateau", "g_eq", t.equilibrium_plateau, "T"),
+        (
+            // docs/theory.md 3.4: with the density-gradient heat flux the plateau is the model's large-k limit.
+            if fluid.hydrodynamics().density_heat_diffusivity != 0.0 {
+                "plateau (large-k limit)"
+            } else {
+                "equilibrium plateau"
+            },
+            "g_eq",
+            t.equilibrium_plateau,
+            "T",
+        ),
         ("density amplitude", "S2", t.density_amplitude, "-"),
         ("integrand amplitude", "G2", t.integrand_amplitude, "T/r^2"),
         ("Sonine factor", "1+3a_2/16", t.sonine_factor, "-"),

@@ -858,6 +858,15 @@ fn density_heat_flux_switch_through_the_binary() {
             .unwrap()
             .to_string()
     };
+    let state = run_cli(&[
+        "state",
+        "--phi",
+        "0.66",
+        "--transport",
+        "garzo-chamorro-vega-reyes",
+        "--density-heat-flux",
+    ]);
+    assert!(String::from_utf8_lossy(&state.stdout).contains("plateau (large-k limit)"));
     assert!(!model_line(&[]).contains("density_heat_flux"));
     assert!(model_line(&["--density-heat-flux"]).ends_with(" density_heat_flux=true"));
 }
