@@ -214,7 +214,7 @@ pub fn format_table(fluid: &DrivenFluid) -> String {
         ),
         (
             // docs/theory.md 3.4: with the density-gradient heat flux the plateau is the model's large-k limit.
-            if fluid.hydrodynamics().density_heat_diffusivity != 0.0 {
+            if fluid.hydrodynamics().couples_density_heat_flux() {
                 "plateau (large-k limit)"
             } else {
                 "equilibrium plateau"

@@ -271,21 +271,19 @@ impl DrivenFluid {
         let f2 = eos.second_derivative;
         // Section 5.2: the plateau g_eq that g tends to at large k, (1/2) T f'' n/f' at local equilibrium; with
         // the density-gradient heat flux the large-k limit of section 3.4, f' S_nT + (1/2) T f'' S_nn there.
-        let equilibrium_plateau = if hydrodynamics.density_heat_diffusivity != 0.0 {
-            let (s_nn, s_nt) = hydrodynamics.large_k_limit();
-            if !s_nn.is_finite() {
+        // (Without the coupling the closed form, so that the default plateau stays what it always was.)
+        let equilibrium_plateau = if hydrodynamics.couples_density_heat_flux() {
+            let Some((s_nn, s_nt)) = hydrodynamics.large_k_limit() else {
                 return Err(Error::numerical(
                     "driven fluid",
                     format!(
                         "with density_heat_flux the state at phi = {phi}, alpha = {} is unstable at large k: \
                          D_T c1 - (mu/n) c2 = {} must be positive (docs/theory.md section 3.4)",
                         point.restitution(),
-                        hydrodynamics.thermal_diffusivity * hydrodynamics.isothermal_coupling
-                            - hydrodynamics.density_heat_diffusivity
-                                * hydrodynamics.thermal_coupling
+                        hydrodynamics.large_k_margin()
                     ),
                 ));
-            }
+            };
             f1 * s_nt + 0.5 * t * f2 * s_nn
         } else {
             0.5 * t * f2 * n / f1

@@ -69,19 +69,32 @@ impl LinearHydrodynamics {
         self.density_cooling + self.density_heat_diffusivity * k * k
     }
 
+    /// Whether the density-gradient heat flux is coupled (`density_heat_flux` with a set whose mu is not zero):
+    /// the structure factors then tend to [`LinearHydrodynamics::large_k_limit`] instead of local equilibrium.
+    pub fn couples_density_heat_flux(&self) -> bool {
+        self.density_heat_diffusivity != 0.0
+    }
+
+    /// `D_T c1 - (mu/n) c2`, the large-k limit of `W(k)/k^2` (section 3.4): the state is stable at large k only
+    /// if it is positive.
+    pub fn large_k_margin(&self) -> f64 {
+        self.thermal_diffusivity * self.isothermal_coupling
+            - self.density_heat_diffusivity * self.thermal_coupling
+    }
+
     /// The limits `(S_nn, S_nT)` of the closed forms as `k -> infinity` (section 3.4): with `mu/n = 0` local
     /// equilibrium, `(n/f', 0)`; with the density-gradient heat flux the temperature is slaved to the density
     /// at large k, `delta T = -(mu/n)/D_T delta n`, and `S_nn = T D_T/(m (D_T c1 - (mu/n) c2))`,
-    /// `S_nT = -(mu/n)/D_T S_nn`. Infinite if `D_T c1 <= (mu/n) c2` (the state is then unstable at large k).
-    pub fn large_k_limit(&self) -> (f64, f64) {
-        let d = self.thermal_diffusivity;
-        let mu = self.density_heat_diffusivity;
-        let w = d * self.isothermal_coupling - mu * self.thermal_coupling;
-        if w <= 0.0 {
-            return (f64::INFINITY, f64::NEG_INFINITY);
+    /// `S_nT = -(mu/n)/D_T S_nn`. `None` if the [`LinearHydrodynamics::large_k_margin`] is not positive (the
+    /// state is then unstable at large k).
+    pub fn large_k_limit(&self) -> Option<(f64, f64)> {
+        let w = self.large_k_margin();
+        if w.is_nan() || w <= 0.0 {
+            return None;
         }
+        let d = self.thermal_diffusivity;
         let s_nn = self.temperature * d / (self.disk_mass * w);
-        (s_nn, -mu / d * s_nn)
+        Some((s_nn, -self.density_heat_diffusivity / d * s_nn))
     }
 
     /// Longitudinal momentum noise `Q_l = 2 T nu_l k^2/(m n) + xi^2/n` (section 4.2).

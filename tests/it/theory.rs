@@ -771,7 +771,7 @@ fn density_heat_flux_couples_mu_and_moves_the_plateau_to_the_large_k_limit() {
         assert_eq!(off.hydrodynamics().density_heat_diffusivity, 0.0);
         assert_closed_forms_match_lyapunov(&on);
         // Large k: the slaved limit, a plateau of S_nT that local equilibrium does not have.
-        let (s_nn, s_nt) = h.large_k_limit();
+        let (s_nn, s_nt) = h.large_k_limit().unwrap();
         let far = on.structure_factors(1e4);
         assert_rel(far.s_nn, s_nn, 1e-6, "s_nn(k r = 1e4)");
         assert_rel(far.s_nt, s_nt, 1e-6, "s_nt(k r = 1e4)");

@@ -340,15 +340,14 @@ pub fn compare_structure_factors(
         let mut counted = 0;
         let mut crossover_nt_chi2 = 0.0;
         let mut crossover_bins = 0;
-        let s_nt = ks
+        let values: Vec<[f64; 5]> = ks
             .iter()
-            .map(|&k| theory_structure(&variant, k, t)[1])
+            .map(|&k| theory_structure(&variant, k, t))
             .collect();
-        for ((&k, m), e) in ks.iter().zip(&md).zip(&md_error) {
+        for (((&k, m), e), th) in ks.iter().zip(&md).zip(&md_error).zip(&values) {
             if k >= CROSSOVER_K || e.iter().any(|e| !e.is_some_and(|e| e > 0.0)) {
                 continue;
             }
-            let th = theory_structure(&variant, k, t);
             if k >= HYDRODYNAMIC_K {
                 crossover_bins += 1;
                 crossover_nt_chi2 += ((m[1] - th[1]) / e[1].unwrap_or(f64::NAN)).powi(2);
@@ -366,7 +365,7 @@ pub fn compare_structure_factors(
             bins: counted,
             crossover_nt_chi2,
             crossover_bins,
-            s_nt,
+            s_nt: values.iter().map(|v| v[1]).collect(),
         });
     }
     let deviation = |k_max: f64| {
