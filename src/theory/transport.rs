@@ -101,16 +101,25 @@ impl TransportCoefficients for ElasticEnskog {
     }
 }
 
+/// The dilute elastic scales of section 3.2 at temperature `t` for disks of radius `r` and mass `m`:
+/// `eta_0 = sqrt(mT/pi)/(2 sigma)` and `lambda_0 = (2/sigma) sqrt(T/(pi m))` (= d (d+2)/(2 (d-1)) eta_0/m =
+/// 4 eta_0/m in 2D), `sigma = 2r`.
+fn dilute_scales(t: f64, r: f64, m: f64) -> (f64, f64) {
+    let sigma = 2.0 * r;
+    (
+        (m * t / PI).sqrt() / (2.0 * sigma),
+        (2.0 / sigma) * (t / (PI * m)).sqrt(),
+    )
+}
+
 impl ElasticEnskog {
     /// The coefficients with the contact value `chi` of a chosen equation of state (docs/theory.md section 2.1)
     /// in place of Henderson's.
     pub fn with_contact_value(&self, phi: f64, chi: f64, t: f64, r: f64, m: f64) -> Transport {
-        let sigma = 2.0 * r;
         let n = phi / (PI * r * r);
-        let eta0 = (m * t / PI).sqrt() / (2.0 * sigma);
+        let (eta0, lambda0) = dilute_scales(t, r, m);
         let eta = eta0 * (1.0 / chi + 2.0 * phi + (1.0 + 8.0 / PI) * phi * phi * chi);
         let kappa = eta0 * (16.0 / PI) * phi * phi * chi;
-        let lambda0 = (2.0 / sigma) * (t / (PI * m)).sqrt();
         let lambda = lambda0 * (1.0 / chi + 3.0 * phi + (2.25 + 4.0 / PI) * phi * phi * chi);
         Transport::of(eta, kappa, lambda, 0.0, m, n)
     }
@@ -223,11 +232,8 @@ impl TransportCoefficients for DrivenInelastic {
         };
         let reduced = reduced_enskog(2.0, phi, chi, g_n, s.restitution, Thermostat::WhiteNoise);
         let (t, r, m) = (s.temperature, s.disk_radius, s.disk_mass);
-        let sigma = 2.0 * r;
         let n = s.packing_fraction / (PI * r * r);
-        // Section 3.2: eta_0 and lambda_0 = d (d+2)/(2 (d-1)) eta_0/m = 4 eta_0/m in 2D.
-        let eta0 = (m * t / PI).sqrt() / (2.0 * sigma);
-        let lambda0 = (2.0 / sigma) * (t / (PI * m)).sqrt();
+        let (eta0, lambda0) = dilute_scales(t, r, m);
         let eta = eta0 * reduced.shear_viscosity;
         let kappa = eta0 * reduced.bulk_viscosity;
         let lambda = lambda0 * reduced.thermal_conductivity;
