@@ -15,6 +15,7 @@
 mod cells;
 mod checks;
 mod driving;
+mod prefetch;
 mod rebuild;
 mod scan;
 
@@ -154,6 +155,12 @@ pub struct Engine {
     /// Scratch space of the global kick (not part of the state).
     #[serde(skip)]
     kick_buffer: Vec<[f64; 2]>,
+    /// The calendar bucket at which the prefetch last looked ahead (not part of the state).
+    #[serde(skip)]
+    prefetched_bucket: u64,
+    /// Where the prefetch of the next kick partner stands (not part of the state).
+    #[serde(skip)]
+    kick_ahead: prefetch::KickAhead,
 }
 /// Re-sort the disks by cell every this many disk-disk collisions per disk (keeps the stencil in cache; the
 /// cost, one re-prediction of every disk, is below 1 % of the run).
@@ -312,6 +319,8 @@ impl Engine {
             next_resort: 0,
             rebuild_buffer: RebuildBuffer::default(),
             kick_buffer: Vec::new(),
+            prefetched_bucket: 0,
+            kick_ahead: prefetch::KickAhead::default(),
         };
         engine.next_resort = RESORT_COLLISIONS_PER_DISK * engine.disks.len() as u64 / 2;
         engine.rebuild_cells();
@@ -461,6 +470,26 @@ impl Engine {
         self.queue.update(i, e.time);
     }
 
+    /// [`Engine::repredict`] of `i` and then `j`. In a large system both predictions come first (a prediction
+    /// reads neither the events nor the queue, so the result is the same), and the queue list `i` joins is
+    /// fetched while `j` is predicted.
+    #[inline]
+    fn repredict_pair(&mut self, i: usize, j: usize) {
+        if self.disks.len() < prefetch::PREFETCH_FROM_DISKS {
+            // Small systems: one after the other (measured faster there; the queue is in cache).
+            self.repredict(i);
+            self.repredict(j);
+            return;
+        }
+        let ei = self.predict(i);
+        self.prefetch_queue_link(ei.time);
+        let ej = self.predict(j);
+        self.events[i] = ei;
+        self.queue.update(i, ei.time);
+        self.events[j] = ej;
+        self.queue.update(j, ej.time);
+    }
+
     #[inline(always)]
     fn stream(&mut self, i: usize) {
         let t = self.time;
@@ -479,6 +508,11 @@ impl Engine {
     /// Process events until `disk_collisions` reaches `target` or the time would pass `time_limit`
     /// (whichever first; the state is then at the time of the last event processed, or at `time_limit`).
     pub fn run_until(&mut self, target_disk_collisions: u64, time_limit: f64) {
+        self.run_events(target_disk_collisions, time_limit, self.prefetches());
+    }
+
+    /// [`Engine::run_until`], with the prefetch of the events ahead on or off (it changes no value).
+    fn run_events(&mut self, target_disk_collisions: u64, time_limit: f64, prefetch: bool) {
         while self.counters.disk_collisions < target_disk_collisions {
             let (t, i) = match self.queue.top() {
                 Some(e) => e,
@@ -498,6 +532,9 @@ impl Engine {
                 return;
             }
             self.time = t;
+            if prefetch {
+                self.prefetch_ahead();
+            }
             self.process(i as usize);
             if self.counters.disk_collisions >= self.next_resort {
                 self.next_resort += RESORT_COLLISIONS_PER_DISK * self.disks.len() as u64 / 2;
@@ -561,8 +598,7 @@ impl Engine {
             d.counter = d.counter.wrapping_add(1);
             d.last_collision = t;
         }
-        self.repredict(i);
-        self.repredict(j);
+        self.repredict_pair(i, j);
     }
 
     fn collide_intruder(&mut self, i: usize, k: usize) {
@@ -650,6 +686,42 @@ impl Engine {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The prefetch of a large system changes no value: from one state, the same events with and without it
+    /// give bitwise the same disks, events and queue, under both kick schedules.
+    #[test]
+    fn prefetch_changes_nothing() {
+        for schedule in [KickSchedule::PerDisk, KickSchedule::Global] {
+            let point = StatePoint::new(0.24, 0.8).unwrap();
+            let geometry = Configuration::reference_pair(520.0, 10.0, 30.0).unwrap();
+            let settings = MdSettings {
+                samples: 0,
+                schedule,
+                ..MdSettings::default()
+            };
+            let mut with = Engine::new(&point, &geometry, &settings, 11).unwrap();
+            let n = with.disk_count();
+            assert!(n >= prefetch::PREFETCH_FROM_DISKS && with.prefetches());
+            let mut without = with.clone();
+            with.run_events(3 * n as u64, f64::MAX, true);
+            without.run_events(3 * n as u64, f64::MAX, false);
+            assert_eq!(with.counters, without.counters);
+            assert_eq!(with.time.to_bits(), without.time.to_bits());
+            for (a, b) in with.disks.iter().zip(&without.disks) {
+                let bits = |d: &Disk| [d.x, d.y, d.vx, d.vy, d.time].map(f64::to_bits);
+                assert_eq!((bits(a), a.counter), (bits(b), b.counter));
+            }
+            assert_eq!(
+                serde_json::to_string(&with.queue).unwrap(),
+                serde_json::to_string(&without.queue).unwrap()
+            );
+            assert_eq!(
+                serde_json::to_string(&with.events).unwrap(),
+                serde_json::to_string(&without.events).unwrap()
+            );
+            with.validate_state().unwrap();
+        }
+    }
 
     /// The full re-prediction (pairs evaluated once, from the cell-ordered copy) gives every disk the event a
     /// one-disk prediction over its full stencil gives, in small and wrapped-around boxes and at both

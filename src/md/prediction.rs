@@ -68,8 +68,9 @@ pub fn contact_time_two(
     }
 }
 
-/// The SSE2 version of [`contact_time_two`]: the crate's only `unsafe`, which the call of a
-/// `#[target_feature]` function needs even for a feature of the x86-64 baseline.
+/// The SSE2 version of [`contact_time_two`]: one of the crate's two `unsafe` blocks (the other is the prefetch
+/// hint of `md::engine::prefetch`), which the call of a `#[target_feature]` function needs even for a feature of
+/// the x86-64 baseline.
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod simd {

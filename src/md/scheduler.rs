@@ -287,16 +287,21 @@ impl CalendarQueue {
         self.next[s] = disk;
     }
 
+    /// The list (bucket, or the overflow list beyond the window) that an entry at `time` joins.
+    #[inline(always)]
+    fn list_for(&self, time: f64) -> usize {
+        let b = self.absolute_bucket(time);
+        if b > self.current.saturating_add(self.mask) {
+            self.overflow()
+        } else {
+            (b & self.mask) as usize
+        }
+    }
+
     #[inline(always)]
     fn insert(&mut self, disk: u32) {
-        let t = self.times[disk as usize];
-        let b = self.absolute_bucket(t);
-        if b > self.current.saturating_add(self.mask) {
-            let o = self.overflow();
-            self.link(disk, o);
-        } else {
-            self.link(disk, (b & self.mask) as usize);
-        }
+        let list = self.list_for(self.times[disk as usize]);
+        self.link(disk, list);
     }
 
     #[inline(always)]
@@ -313,6 +318,60 @@ impl CalendarQueue {
         self.remove(disk as u32);
         self.times[disk] = time;
         self.insert(disk as u32);
+    }
+
+    /// Absolute number of the current bucket (it only grows; a change means the front has moved on).
+    #[inline(always)]
+    pub fn current_bucket(&self) -> u64 {
+        self.current
+    }
+
+    /// References to `disk`'s time and links (for a prefetch of the entry before it is read or moved).
+    #[inline(always)]
+    pub fn entry(&self, disk: usize) -> Option<(&f64, &u32, &u32)> {
+        Some((
+            self.times.get(disk)?,
+            self.next.get(disk)?,
+            self.previous.get(disk)?,
+        ))
+    }
+
+    /// The head link of the bucket `ahead` buckets after the current one (for a prefetch).
+    #[inline(always)]
+    pub fn sentinel_ahead(&self, ahead: u64) -> Option<&u32> {
+        let index = (self.current.wrapping_add(ahead) & self.mask) as usize;
+        self.next.get(self.sentinel(index))
+    }
+
+    /// The head link of the list an entry at `time` would join (for a prefetch before
+    /// [`CalendarQueue::update`]).
+    #[inline(always)]
+    pub fn link_for(&self, time: f64) -> Option<&u32> {
+        self.next.get(self.sentinel(self.list_for(time)))
+    }
+
+    /// The first disk of the bucket `ahead` buckets after the current one, if any (see
+    /// [`CalendarQueue::peek_bucket`]).
+    #[inline(always)]
+    pub fn bucket_head(&self, ahead: u64) -> Option<u32> {
+        let head = *self.sentinel_ahead(ahead)?;
+        (head != self.end()).then_some(head)
+    }
+
+    /// The first disks (up to `out.len()`, in list order) of the bucket `ahead` buckets after the current
+    /// one, written to `out`; returns how many. For a prefetch of the events to come: the list may hold
+    /// entries of a later round of the ring, and it changes as disks are re-predicted.
+    #[inline]
+    pub fn peek_bucket(&self, ahead: u64, out: &mut [u32]) -> usize {
+        let end = self.end();
+        let mut d = self.bucket_head(ahead).unwrap_or(end);
+        let mut m = 0;
+        while d != end && m < out.len() {
+            out[m] = d;
+            m += 1;
+            d = self.next[d as usize];
+        }
+        m
     }
 
     /// The earliest `(time, disk)`, advancing the current bucket as needed.
@@ -520,6 +579,14 @@ impl Scheduler {
         match self {
             Scheduler::Heap(q) => q.update(disk, time),
             Scheduler::Calendar(q) => q.update(disk, time),
+        }
+    }
+    /// The calendar queue, if that is the kind (the prefetch of large systems reads its buckets ahead).
+    #[inline(always)]
+    pub fn calendar(&self) -> Option<&CalendarQueue> {
+        match self {
+            Scheduler::Heap(_) => None,
+            Scheduler::Calendar(q) => Some(q),
         }
     }
     /// Number of entries.

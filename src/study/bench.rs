@@ -222,8 +222,18 @@ pub fn bar_summary(rates: &[(usize, f64, f64)]) -> Vec<String> {
 }
 
 /// Working-set sizes of the memory-latency profile (bytes): within the first-level cache, the second level, the
-/// reference systems' working set (1-4 MB), and main memory.
-pub const PROFILE_SIZES: [usize; 5] = [16 << 10, 256 << 10, 1 << 20, 4 << 20, 64 << 20];
+/// reference systems' working set (1-4 MB), the edge of the last-level cache (8 and 16 MB: on the machines
+/// measured the latency rises from about 30 to 125 ns between them, where the engine's working set passes
+/// N = 30 000 to 60 000 disks at phi = 0.24), and main memory.
+pub const PROFILE_SIZES: [usize; 7] = [
+    16 << 10,
+    256 << 10,
+    1 << 20,
+    4 << 20,
+    8 << 20,
+    16 << 20,
+    64 << 20,
+];
 
 /// Nanoseconds per dependent load in a random cyclic chain of 64-byte lines spread over `bytes` of memory
 /// (each load's address is the value of the previous one, so no two overlap): the latency an event of the engine

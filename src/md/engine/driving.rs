@@ -18,6 +18,9 @@ impl Engine {
         let a: f64 = self.rng.sample(StandardNormal);
         let b: f64 = self.rng.sample(StandardNormal);
         let delta = [sd * a, sd * b];
+        if n >= super::prefetch::PREFETCH_FROM_DISKS {
+            self.prefetch_next_kick_partner();
+        }
         self.stream(i);
         self.stream(j);
         let period = 2.0 / self.kick_rate;
@@ -35,8 +38,7 @@ impl Engine {
             d.counter = d.counter.wrapping_add(1);
         }
         self.counters.kicks += 1;
-        self.repredict(i);
-        self.repredict(j);
+        self.repredict_pair(i, j);
     }
 
     /// Global kick of all disks (variance `xi^2 dt_k` per component, mean removed), then re-predict all.
