@@ -466,6 +466,12 @@ impl Engine {
     #[inline(always)]
     fn repredict(&mut self, i: usize) {
         let e = self.predict(i);
+        self.set_event(i, e);
+    }
+
+    /// Make `e` disk `i`'s event, in its record and in the queue.
+    #[inline(always)]
+    fn set_event(&mut self, i: usize, e: Event) {
         self.events[i] = e;
         self.queue.update(i, e.time);
     }
@@ -475,7 +481,7 @@ impl Engine {
     /// fetched while `j` is predicted.
     #[inline]
     fn repredict_pair(&mut self, i: usize, j: usize) {
-        if self.disks.len() < prefetch::PREFETCH_FROM_DISKS {
+        if !self.prefetches() {
             // Small systems: one after the other (measured faster there; the queue is in cache).
             self.repredict(i);
             self.repredict(j);
@@ -484,10 +490,8 @@ impl Engine {
         let ei = self.predict(i);
         self.prefetch_queue_link(ei.time);
         let ej = self.predict(j);
-        self.events[i] = ei;
-        self.queue.update(i, ei.time);
-        self.events[j] = ej;
-        self.queue.update(j, ej.time);
+        self.set_event(i, ei);
+        self.set_event(j, ej);
     }
 
     #[inline(always)]
@@ -678,8 +682,7 @@ impl Engine {
         } else {
             self.predict(i)
         };
-        self.events[i] = e;
-        self.queue.update(i, e.time);
+        self.set_event(i, e);
     }
 }
 

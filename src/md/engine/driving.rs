@@ -18,7 +18,7 @@ impl Engine {
         let a: f64 = self.rng.sample(StandardNormal);
         let b: f64 = self.rng.sample(StandardNormal);
         let delta = [sd * a, sd * b];
-        if n >= super::prefetch::PREFETCH_FROM_DISKS {
+        if self.prefetches() {
             self.prefetch_next_kick_partner();
         }
         self.stream(i);

@@ -152,8 +152,7 @@ impl Engine {
     #[inline(always)]
     fn disk_partner(&self, d: usize) -> Option<usize> {
         let event = self.events.get(d)?;
-        (event.kind == EventKind::Disk && (event.partner as usize) < self.disks.len())
-            .then_some(event.partner as usize)
+        (event.kind == EventKind::Disk).then_some(event.partner as usize)
     }
 
     /// The queue list that an event at `time` joins.
@@ -179,34 +178,44 @@ impl Engine {
         }
     }
 
+    /// The member-list offsets of the three rows (three cells each) of the stencil that `d`'s event will scan,
+    /// and the index of its centre cell; `None` off the interior or for cells wider than the fast gather's.
+    #[inline(always)]
+    fn stencil_rows(&self, d: usize) -> Option<([usize; 3], usize)> {
+        let (disk, event) = (self.disks.get(d)?, self.events.get(d)?);
+        let grid = &self.grid;
+        let n = grid.per_side;
+        let (cx, cy) = stencil_centre(disk, event.kind);
+        if grid.capacity != FAST_CAPACITY || !interior(cx, cy, n) {
+            return None;
+        }
+        let base = |row: usize| (row * n + cx - 1) * (FAST_CAPACITY + 1);
+        Some(([base(cy - 1), base(cy), base(cy + 1)], cy * n + cx))
+    }
+
     /// Second link: the cell lists of the disk's stencil (interior cells; three rows of three cells), the
     /// obstacle offsets of its cell and the disks its event names.
     #[inline(always)]
     fn prefetch_cells(&self, d: usize) {
-        let (Some(disk), Some(event)) = (self.disks.get(d), self.events.get(d)) else {
-            return;
-        };
         let grid = &self.grid;
-        let n = grid.per_side;
-        let (cx, cy) = stencil_centre(disk, event.kind);
-        if grid.capacity == FAST_CAPACITY && interior(cx, cy, n) {
-            let stride = FAST_CAPACITY + 1;
-            for row in cy - 1..=cy + 1 {
+        if let Some((rows, centre)) = self.stencil_rows(d) {
+            for base in rows {
                 // Three cells of 32 bytes: at most three lines.
-                let base = (row * n + cx - 1) * stride;
-                for at in [base, base + 12, base + 3 * stride - 1] {
+                for at in [base, base + 12, base + 3 * (FAST_CAPACITY + 1) - 1] {
                     if let Some(slot) = grid.members.get(at) {
                         prefetch(slot);
                     }
                 }
             }
-            if let Some(start) = grid.obstacle_start.get(cy * n + cx) {
+            if let Some(start) = grid.obstacle_start.get(centre) {
                 prefetch(start);
             }
         }
-        for partner in [event.partner, event.candidate_partner] {
-            if let Some(p) = self.disks.get(partner as usize) {
-                prefetch(p);
+        if let Some(event) = self.events.get(d) {
+            for partner in [event.partner, event.candidate_partner] {
+                if let Some(p) = self.disks.get(partner as usize) {
+                    prefetch(p);
+                }
             }
         }
     }
@@ -214,19 +223,12 @@ impl Engine {
     /// Third link: the disks listed in the stencil's cells (interior cells, the first slots of each).
     #[inline(always)]
     fn prefetch_neighbours(&self, d: usize) {
-        let (Some(disk), Some(event)) = (self.disks.get(d), self.events.get(d)) else {
+        let Some((rows, _)) = self.stencil_rows(d) else {
             return;
         };
-        let grid = &self.grid;
-        let n = grid.per_side;
-        let (cx, cy) = stencil_centre(disk, event.kind);
-        if grid.capacity != FAST_CAPACITY || !interior(cx, cy, n) {
-            return;
-        }
         let stride = FAST_CAPACITY + 1;
-        for row in cy - 1..=cy + 1 {
-            let base = (row * n + cx - 1) * stride;
-            let Some(cells) = grid.members.get(base..base + 3 * stride) else {
+        for base in rows {
+            let Some(cells) = self.grid.members.get(base..base + 3 * stride) else {
                 return;
             };
             for cell in cells.chunks_exact(stride) {
