@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python bindings (issue 16): build the package into a fresh virtual environment, as a user would
+# The Python bindings: build the package into a fresh virtual environment, as a user would
 # (`pip install ./python`: maturin from the Python package registry, the crates from crates.io), and run the pytest
 # suite against the release binary of this checkout.
 #
