@@ -29,9 +29,10 @@ pub struct Args {
     /// standard output.
     #[command(flatten)]
     pub output: OutputFolderFlags,
-    /// Render the normalised curves to this .png, .svg or .pdf file (one panel per phi).
-    #[arg(long)]
-    pub plot: Option<PathBuf>,
+    /// Render the normalised curves (one panel per phi) to these files (.png, .svg or .pdf; comma-separated to
+    /// draw several, e.g. `s.png,s.svg`).
+    #[arg(long, value_delimiter = ',')]
+    pub plot: Vec<PathBuf>,
     /// Shared state-point and model flags.
     #[command(flatten)]
     pub fluid: FluidFlags,
@@ -66,7 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &settings.out {
         eprintln!("wrote {}", path.display());
     }
-    if let Some(path) = &settings.plot {
+    for path in &settings.plot {
         draw(path, &output)?;
     }
     Ok(())

@@ -44,8 +44,8 @@ pub struct StructureSettings {
     pub points: Option<usize>,
     /// The CSV file (every phi in one long-format table); none: standard output.
     pub out: Option<PathBuf>,
-    /// Figure file of the normalised curves (.png, .svg or .pdf; one panel per phi).
-    pub plot: Option<PathBuf>,
+    /// Figure files of the normalised curves (.png, .svg or .pdf each; one panel per phi).
+    pub plot: Vec<PathBuf>,
     /// State-point and model settings.
     pub fluid: FluidSettings,
 }
