@@ -73,8 +73,8 @@ pub struct Args {
     /// Extra start points, x,y;x,y;...
     #[arg(long, value_parser = parse_point, value_delimiter = ';', allow_hyphen_values = true)]
     pub start: Option<Vec<[f64; 2]>>,
-    /// Table points, x,y;x,y;... named A, B, C, ... [default: four characteristic points around the
-    /// configuration, see `default_points`].
+    /// Table points, x,y;x,y;... named A, B, C, ... [default: four generic points around the configuration,
+    /// off its symmetry lines (docs/commands.md, `field`)].
     #[arg(long, value_parser = parse_point, value_delimiter = ';', allow_hyphen_values = true)]
     pub points: Option<Vec<[f64; 2]>>,
     /// Relative and absolute (in r) per-step tolerance of the Dormand-Prince trajectories.

@@ -29,11 +29,10 @@ impl From<ColourScale> for study::ColourScale {
 /// Quadrature of the pressure tables in a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Quadrature {
-    /// The default `TableSettings` (about 1e-6 relative).
+    /// The pressure tables' full quadrature (about 1e-6 relative; the one `force` uses).
     Standard,
-    /// Coarser nodes for sweeps (see [`sweep_settings`]; accuracy documented there).
-    // The help text names the function of `study::phase`; as a doc link it does not resolve here.
-    #[allow(rustdoc::broken_intra_doc_links)]
+    /// Coarser nodes for sweeps (the default; its accuracy against `standard` is in docs/commands.md,
+    /// `phase`).
     Sweep,
 }
 
@@ -88,7 +87,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', num_args = 0..)]
     pub others: Option<Vec<f64>>,
     /// Also compute the interface surface (phi_c, d, alpha): the interfaces of the phi-d plane for alpha in
-    /// 0.6..0.95 (written to PREFIX-surface.csv).
+    /// 0.6..0.95 (written to DIR/phase-surface.csv with --out).
     #[arg(long)]
     pub surface: bool,
     /// Box side L (r).

@@ -194,6 +194,23 @@ pub fn describe_from(
         },
         (Some(0.66), Some(0.8)),
     )?;
+    // The placement limit, named as the flag or the file's key that set phi (the engine's own check names `phi`).
+    let most = crate::md::initial::MAX_PLACEMENT_PACKING;
+    if point.packing_fraction() > most {
+        let e = crate::Error::out_of_range(
+            if args.phi.is_some() { "--phi" } else { "phi" },
+            point.packing_fraction(),
+            format!(
+                "phi <= {most} for the MD initial placement (free-area packing fraction; hard disks crystallise \
+                 above about 0.70)"
+            ),
+        );
+        return Err(match (args.phi, path) {
+            (None, Some(path)) => crate::config::in_file(e, path),
+            _ => e,
+        }
+        .into());
+    }
     let geometry = match geometry {
         Some(g) => g,
         None => match file.configuration(point.disk_radius())? {
