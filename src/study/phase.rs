@@ -285,31 +285,68 @@ impl PhaseSettings {
     }
 }
 
+/// Whether `value` of parameter `p` is one the pair model takes: phi below close packing, alpha in (0, 1], a
+/// centre distance that leaves a gap of at least one disk diameter between the intruders and their images.
+fn admissible(p: Parameter, value: f64, box_side: f64, radius: f64) -> bool {
+    match p {
+        Parameter::Phi => value > 0.0 && value < 0.9069,
+        Parameter::Alpha => value > 0.0 && value <= 1.0,
+        Parameter::D => value >= 2.0 * radius + 2.0 && value <= box_side - 2.0 * radius - 2.0,
+    }
+}
+
+/// The admissible values of `p`, as a message names them.
+fn admissible_text(p: Parameter, box_side: f64, radius: f64) -> String {
+    match p {
+        Parameter::Phi => "(0, 0.9069)".to_string(),
+        Parameter::Alpha => "(0, 1]".to_string(),
+        Parameter::D => format!(
+            "[2R + 2, L - 2R - 2] = [{}, {}] (R = {}, L = {})",
+            crate::error::show_value(2.0 * radius + 2.0),
+            crate::error::show_value(box_side - 2.0 * radius - 2.0),
+            crate::error::show_value(radius),
+            crate::error::show_value(box_side)
+        ),
+    }
+}
+
+/// The values of the fixed parameter (`--fixed`, then each of `--others`) checked against its admissible range.
+fn check_fixed_values(settings: &PhaseSettings, fixed: f64) -> crate::Result<()> {
+    let (_, _, p) = settings.plane.parameters();
+    let others = settings.others.iter().flatten().map(|&v| ("--others", v));
+    for (flag, v) in std::iter::once(("--fixed", fixed)).chain(others) {
+        if !admissible(p, v, settings.box_side, settings.radius) {
+            return Err(Error::out_of_range(
+                flag,
+                v,
+                format!(
+                    "{} in {}",
+                    p.key(),
+                    admissible_text(p, settings.box_side, settings.radius)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn check_range(p: Parameter, range: (f64, f64), box_side: f64, radius: f64) -> anyhow::Result<()> {
-    let ok = match p {
-        Parameter::Phi => range.0 > 0.0 && range.1 < 0.9069,
-        Parameter::Alpha => range.0 > 0.0 && range.1 <= 1.0,
-        Parameter::D => range.0 >= 2.0 * radius + 2.0 && range.1 <= box_side - 2.0 * radius - 2.0,
-    };
+    let ok = admissible(p, range.0, box_side, radius) && admissible(p, range.1, box_side, radius);
     if ok {
         Ok(())
     } else {
-        let allowed = match p {
-            Parameter::Phi => "(0, 0.9069)".to_string(),
-            Parameter::Alpha => "(0, 1]".to_string(),
-            Parameter::D => format!(
-                "[2R + 2, L - 2R - 2] = [{}, {}]",
-                2.0 * radius + 2.0,
-                box_side - 2.0 * radius - 2.0
-            ),
-        };
+        let allowed = admissible_text(p, box_side, radius);
         Err(Error::out_of_range(
             match p {
                 Parameter::Phi => "--phi-range",
                 Parameter::D => "--d-range",
                 Parameter::Alpha => "--alpha-range",
             },
-            if range.0 <= 0.0 { range.0 } else { range.1 },
+            if admissible(p, range.0, box_side, radius) {
+                range.1
+            } else {
+                range.0
+            },
             allowed,
         )
         .into())
@@ -326,6 +363,25 @@ fn check_flags(settings: &PhaseSettings) -> crate::Result<()> {
             "--tolerance",
             settings.tolerance,
             "0 < tolerance <= 1",
+        ));
+    }
+    if !(settings.radius.is_finite() && settings.radius > 0.0) {
+        return Err(Error::out_of_range(
+            "--radius",
+            settings.radius,
+            "radius > 0 (finite, in r)",
+        ));
+    }
+    // The pair at its smallest distance (2R + 2) must fit with one disk diameter to the images: L >= 4R + 4.
+    let least = 4.0 * settings.radius + 4.0;
+    if !(settings.box_side.is_finite() && settings.box_side >= least) {
+        return Err(Error::out_of_range(
+            "--box-side",
+            settings.box_side,
+            format!(
+                "box_side >= 4R + 4 = {} (finite, in r; the pair with its images and a disk diameter between)",
+                crate::error::show_value(least)
+            ),
         ));
     }
     for (flag, values) in [("--rows", &settings.rows), ("--others", &settings.others)] {
@@ -399,6 +455,7 @@ pub fn compute(settings: &PhaseSettings, progress: &dyn Progress) -> anyhow::Res
     let plane = settings.plane;
     check_flags(settings)?;
     let fixed = settings.fixed_value()?;
+    check_fixed_values(settings, fixed)?;
     let size = settings.grid_size()?;
     let (xs, ys) = grid_nodes(settings)?;
     let model = settings.pair_model();

@@ -161,6 +161,40 @@ fn phase_cli_writes_grid_interface_surface_and_figure() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// The fixed parameter, the other interfaces' values, the box and the radius of `phase` are checked against what
+/// the pair model takes, and a bad one is named as the flag with its value and range (before, `--fixed d=1000`
+/// blamed "intruder A x = -400").
+#[test]
+fn phase_names_a_bad_fixed_value_box_or_radius_as_the_flag() {
+    for (args, flag, range) in [
+        (
+            &["--fixed", "d=1000"][..],
+            "`--fixed` = 1000",
+            "d in [2R + 2, L - 2R - 2] = [22, 178]",
+        ),
+        (&["--others", "1000"][..], "`--others` = 1000", "[22, 178]"),
+        (
+            &["--box-side", "20"][..],
+            "`--box-side` = 20",
+            "box_side >= 4R + 4 = 44",
+        ),
+        (&["--radius", "0"][..], "`--radius` = 0", "radius > 0"),
+        (
+            &["--plane", "phi-d", "--fixed", "alpha=1.5"][..],
+            "`--fixed` = 1.5",
+            "alpha in (0, 1]",
+        ),
+    ] {
+        let mut all = vec!["-q", "phase", "--grid", "3x3"];
+        all.extend_from_slice(args);
+        let o = run_cli(&all);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(flag) && e.contains(range), "{args:?}: {e}");
+        assert!(!e.contains("intruder A"), "{args:?}: {e}");
+    }
+}
+
 /// What the tests pin of a field on the default square.
 #[derive(Debug)]
 struct FieldSummary {
