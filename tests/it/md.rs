@@ -564,3 +564,28 @@ fn trajectory_frames_parse_back_and_leave_the_run_unchanged() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--trajectory"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A box narrower than three cells of one diameter is named as `box_side` with the least side (it suggested a
+/// cell width below the smallest one before).
+#[test]
+fn a_box_below_three_diameters_names_box_side() {
+    let dir = temp_dir("tinybox");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("tiny.toml");
+    std::fs::write(&config, "box_side = 5\nphi = 0.3\nalpha = 0.8\n").unwrap();
+    let o = run_cli(&[
+        "-q",
+        "md",
+        config.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("`box_side` = 5") && e.contains("box_side >= 6"),
+        "{e}"
+    );
+    assert!(!dir.join("out").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

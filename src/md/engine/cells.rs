@@ -33,16 +33,28 @@ impl Grid {
         intruders: &[Obstacle],
     ) -> Result<Self> {
         let per_side = (box_side / min_width).floor() as usize;
+        // The narrowest cell is one diameter: a box below three of them is too small whatever the cell width.
+        let least = 3.0 * 2.0 * disk_radius;
+        if per_side < 3 && !(box_side >= least) {
+            return Err(Error::out_of_range(
+                "box_side",
+                box_side,
+                format!(
+                    "box_side >= {} (three cells of one disk diameter, the narrowest cell width)",
+                    crate::error::show_value(least)
+                ),
+            ));
+        }
         if per_side < 3 {
             // Either length can be the one to change: name both.
             return Err(Error::invalid(
                 "box_side / cell_width",
                 format!(
                     "the box (side {}) must hold at least 3 cells of width {} per side (L >= 3 cell widths: \
-                     cell_width <= {})",
+                     cell_width <= {} r, and at least 2 r)",
                     crate::error::show_value(box_side),
                     crate::error::show_value(min_width),
-                    crate::error::show_value(box_side / 3.0)
+                    crate::error::show_value(box_side / 3.0 / disk_radius)
                 ),
             ));
         }
