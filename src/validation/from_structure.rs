@@ -91,6 +91,16 @@ pub fn structure_of_run(folder: &std::path::Path) -> Result<(StructureComparison
         results: crate::md::Results,
     }
     let path = folder.join("summary.json");
+    if !path.is_file() {
+        return Err(crate::error::Error::invalid(
+            "--structure",
+            format!(
+                "{} is not a finished md run: it has no summary.json (an md run writes it when its last interval \
+                 is done; an interrupted run finishes with `md --resume`)",
+                folder.display()
+            ),
+        ));
+    }
     let summary: Summary = crate::io::checkpoint::load_json(&path)?;
     let r = summary.results;
     if r.structure.k.is_empty() || r.structure.samples == 0 {

@@ -911,3 +911,26 @@ fn state_and_force_print_csv_and_json() {
     crate::csv_files::check_csv(&path).unwrap();
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// `force --structure` on a folder that holds no finished md run names the flag and says what is missing (it
+/// called the absent summary.json a checkpoint before).
+#[test]
+fn structure_from_a_folder_without_a_finished_run_names_the_flag() {
+    let dir = std::env::temp_dir().join(format!("gc-structure-norun-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = run_cli(&[
+        "-q",
+        "force",
+        "data/configs/reference.toml",
+        "--structure",
+        dir.to_str().unwrap(),
+    ]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("`--structure`") && e.contains("no summary.json"),
+        "{e}"
+    );
+    assert!(!e.contains("checkpoint"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
