@@ -35,7 +35,7 @@ impl Grid {
         let per_side = (box_side / min_width).floor() as usize;
         // The narrowest cell is one diameter: a box below three of them is too small whatever the cell width.
         let least = 3.0 * 2.0 * disk_radius;
-        if per_side < 3 && !(box_side >= least) {
+        if per_side < 3 && box_side < least {
             return Err(Error::out_of_range(
                 "box_side",
                 box_side,
