@@ -349,7 +349,29 @@ impl ConfigFile {
                     s.radius,
                 )
             })
-            .collect();
+            .collect::<Vec<_>>();
+        // An automatic name (the intruder's letter by position) that a `name` key of another intruder already
+        // takes: say so, since the geometry's own message only sees two equal names.
+        for (i, s) in self.intruders.iter().enumerate() {
+            let automatic = default_name(i);
+            if s.name.is_none() {
+                if let Some(j) = self
+                    .intruders
+                    .iter()
+                    .position(|o| o.name.as_deref() == Some(automatic.as_str()))
+                {
+                    return Err(Error::invalid(
+                        "name",
+                        format!(
+                            "intruder {} has no `name`, so it is named {automatic} by its position, but intruder \
+                             {} has `name = \"{automatic}\"`: give it a `name` of its own",
+                            i + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+            }
+        }
         Configuration::new(box_side, intruders, small_disk_radius).map(Some)
     }
 }
@@ -391,6 +413,21 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("alpah"), "{e}");
+    }
+
+    #[test]
+    fn an_automatic_name_taken_by_a_named_intruder_says_so() {
+        let c = ConfigFile::parse(
+            "box_side = 200\n[[intruder]]\nname = \"B\"\nx = 50\ny = 100\nradius = 10\n\
+             [[intruder]]\nx = 150\ny = 100\nradius = 10\n",
+        )
+        .unwrap();
+        let e = c.configuration(1.0).unwrap_err().to_string();
+        assert!(
+            e.contains("intruder 2 has no `name`, so it is named B by its position")
+                && e.contains("intruder 1 has `name = \"B\"`"),
+            "{e}"
+        );
     }
 
     #[test]
