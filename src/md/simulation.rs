@@ -186,11 +186,19 @@ pub struct Simulation {
     free_area: f64,
     intruder_names: Vec<String>,
     warmup_collisions_per_disk: Option<f64>,
+    /// Whether the warm-up ended settled, and the relative change of the mean temperature between its last two
+    /// steps (absent in checkpoints written before it was recorded).
+    #[serde(default)]
+    warmup_end: Option<(bool, f64)>,
     records: Vec<IntervalRecord>,
     structure: StructureAccumulator,
     /// [`Simulation::settings_digest_of`] of what the run was set up with.
     settings_digest: u64,
 }
+
+/// The warm-up has settled when the mean temperature of two successive steps (20 collisions per disk each) agrees
+/// within this relative change.
+pub const WARMUP_TOLERANCE: f64 = 0.03;
 
 impl Simulation {
     /// A new run (see [`Engine::new`] for the initial state).
@@ -220,6 +228,7 @@ impl Simulation {
                 .map(|k| k.name.clone())
                 .collect(),
             warmup_collisions_per_disk: None,
+            warmup_end: None,
             records: Vec::new(),
             structure: StructureAccumulator::new(settings.max_mode),
             settings_digest: Self::settings_digest_of(point, configuration, settings, seed),
@@ -282,6 +291,17 @@ impl Simulation {
     pub fn records(&self) -> &[IntervalRecord] {
         &self.records
     }
+    /// Whether the warm-up ended with the temperature settled ([`WARMUP_TOLERANCE`] between its last two steps),
+    /// and that relative change; `None` before the warm-up or for a checkpoint that did not record it.
+    pub fn warm_up_settled(&self) -> Option<(bool, f64)> {
+        self.warmup_end
+    }
+
+    /// The collisions per disk the warm-up took; `None` before it.
+    pub fn warm_up_collisions_per_disk(&self) -> Option<f64> {
+        self.warmup_collisions_per_disk
+    }
+
     /// True once the warm-up is done.
     pub fn is_warmed_up(&self) -> bool {
         self.warmup_collisions_per_disk.is_some()
@@ -301,14 +321,20 @@ impl Simulation {
         self.engine.run_until(target, f64::MAX);
         let step = self.collisions_for(20.0).max(1);
         let mut previous = self.mean_temperature_over(step);
+        let mut end = (false, f64::MAX);
         for _ in 0..10 {
             let current = self.mean_temperature_over(step);
-            let settled = (current - previous).abs() <= 0.03 * current.abs();
+            // The test as it always was (the same steps, so the same trajectories); the change is recorded.
+            let settled = (current - previous).abs() <= WARMUP_TOLERANCE * current.abs();
+            let change = (current - previous).abs() / current.abs();
+            // A change without a number (a temperature of 0, or one that overflowed) is recorded as f64::MAX.
+            end = (settled, if change.is_finite() { change } else { f64::MAX });
             previous = current;
             if settled {
                 break;
             }
         }
+        self.warmup_end = Some(end);
         self.engine.resort_by_cell();
         let done = 2.0 * (self.engine.counters().disk_collisions - start) as f64
             / self.engine.disk_count() as f64;
@@ -550,6 +576,11 @@ impl Simulation {
         if let Some(w) = self.warmup_collisions_per_disk {
             if !(w.is_finite() && w >= 0.0) {
                 return Err(format!("warmup_collisions_per_disk = {w}"));
+            }
+        }
+        if let Some((_, d)) = self.warmup_end {
+            if !(d.is_finite() && d >= 0.0) {
+                return Err(format!("warmup_end change = {d}"));
             }
         }
         for (k, r) in self.records.iter().enumerate() {

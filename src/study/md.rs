@@ -518,7 +518,11 @@ fn run_replica(
     let cpu0 = thread_cpu_seconds();
     let collisions0 = set.sims()[0].engine().counters().disk_collisions;
     // The first checkpoint right after the warm-up: a run stopped at any time later resumes.
+    let cold = !set.sims()[0].is_warmed_up();
     set.warm_up(true)?;
+    if let (true, Some((false, change))) = (cold, set.sims()[0].warm_up_settled()) {
+        say(&unsettled_warning(&r.dir, &set.sims()[0], change));
+    }
     let mut frames = match r.trajectory {
         Some(spec) => Some(TrajectoryWriter::open(spec, r.geometry)?),
         None => None,
@@ -547,6 +551,23 @@ fn run_replica(
         cpu,
         sim.engine().counters().disk_collisions - collisions0,
     ))
+}
+
+/// The warning for a warm-up that ended without the temperature settling.
+fn unsettled_warning(dir: &Path, sim: &Simulation, change: f64) -> String {
+    let change = if change == f64::MAX {
+        "a temperature of 0 or beyond range".to_string()
+    } else {
+        format!("{:.1} %", 100.0 * change)
+    };
+    format!(
+        "warning: {}: the warm-up ended after {:.0} collisions per disk without the temperature settling (its last \
+         two steps differ by {change}, more than {} %): the intervals may hold the transient; raise `warmup` \
+         (or check `kick_rate` and `collapse_time`)",
+        dir.display(),
+        sim.warm_up_collisions_per_disk().unwrap_or(0.0),
+        100.0 * crate::md::simulation::WARMUP_TOLERANCE
+    )
 }
 
 fn write_structure(path: &Path, results: &Results) -> anyhow::Result<()> {

@@ -589,3 +589,38 @@ fn a_box_below_three_diameters_names_box_side() {
     assert!(!dir.join("out").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A warm-up that ends without the temperature settling (here the driving is all but off, so the fluid cools
+/// for good) is said on standard error; a settled one is not.
+#[test]
+fn an_unsettled_warm_up_is_a_warning() {
+    let dir = temp_dir("unsettled");
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "-q",
+            "md",
+            "--phi",
+            "0.3",
+            "--tau",
+            "1",
+            "--warmup",
+            "1",
+            "--intervals",
+            "1",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        let o = run_cli(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let cold = run("cold", &["--kick-rate", "1e-300"]);
+    assert!(
+        cold.contains("warning:") && cold.contains("without the temperature settling"),
+        "{cold}"
+    );
+    let settled = run("settled", &[]);
+    assert!(!settled.contains("settling"), "{settled}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
