@@ -63,7 +63,8 @@ impl Configuration {
     /// available from [`Configuration::warnings`].
     ///
     /// # Errors
-    /// A non-positive or non-finite box side or radius, an intruder outside `[0, L)^2`, duplicate names,
+    /// A non-positive or non-finite box side or radius, an empty or unprintable name (or one of more than 64
+    /// characters), an intruder outside `[0, L)^2`, duplicate names,
     /// overlapping intruders (also through periodic images), or a surface gap below `2 r`.
     pub fn new(box_side: f64, intruders: Vec<Intruder>, small_disk_radius: f64) -> Result<Self> {
         if !(box_side.is_finite() && box_side > 0.0) {
@@ -76,6 +77,21 @@ impl Configuration {
         let min_gap = 2.0 * small_disk_radius;
         let mut warnings = Vec::new();
         for (i, a) in intruders.iter().enumerate() {
+            // Names head table rows, CSV columns and figure labels: printable, on one line, at most 64 characters.
+            if a.name.trim().is_empty()
+                || a.name.chars().any(char::is_control)
+                || a.name.chars().count() > 64
+            {
+                return Err(Error::invalid(
+                    "name",
+                    format!(
+                        "intruder {} has the name {:?}: a name must be 1 to 64 printable characters on one line, \
+                         not only spaces",
+                        i + 1,
+                        a.name
+                    ),
+                ));
+            }
             if !(a.radius.is_finite() && a.radius > 0.0) {
                 return Err(Error::out_of_range(
                     format!("intruder {} radius", a.name),
@@ -193,6 +209,25 @@ mod tests {
         assert_eq!(minimum_image(150.0, 200.0), -50.0);
         assert_eq!(minimum_image(-150.0, 200.0), 50.0);
         assert_eq!(minimum_image(30.0, 200.0), 30.0);
+    }
+
+    #[test]
+    fn empty_control_and_long_names_are_refused() {
+        for name in ["", "  ", "A\nB", "tab\there", &"x".repeat(65)] {
+            let e = Configuration::new(200.0, vec![Intruder::new(name, 50.0, 100.0, 10.0)], 1.0)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("`name`") && e.contains("intruder 1"),
+                "{name:?}: {e}"
+            );
+        }
+        assert!(Configuration::new(
+            200.0,
+            vec![Intruder::new("A 1 (left)", 50.0, 100.0, 10.0)],
+            1.0
+        )
+        .is_ok());
     }
 
     #[test]
