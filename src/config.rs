@@ -318,7 +318,8 @@ impl ConfigFile {
     /// The geometry described by the file, if it has intruders or a box side.
     ///
     /// # Errors
-    /// Intruders without `box_side`, or an invalid configuration (see [`Configuration::new`]).
+    /// Intruders without `box_side`, a small-disk radius other than 1 (the geometry is in units of r), or an
+    /// invalid configuration (see [`Configuration::new`]).
     pub fn configuration(&self, small_disk_radius: f64) -> Result<Option<Configuration>> {
         self.configuration_inner(small_disk_radius)
             .map_err(|e| match &self.source {
@@ -337,6 +338,16 @@ impl ConfigFile {
                 "the configuration has intruders but no `box_side`",
             )
         })?;
+        // A geometry's lengths, and every force and length printed for it, are in units of r.
+        if small_disk_radius != 1.0 {
+            return Err(Error::out_of_range(
+                "radius",
+                small_disk_radius,
+                "radius = 1 with a geometry: `box_side`, the intruders and every force are in units of the \
+                 small-disk radius r, so give them in r and leave `radius` out (another radius serves `state` \
+                 and `structure` only)",
+            ));
+        }
         let intruders = self
             .intruders
             .iter()
@@ -413,6 +424,18 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("alpah"), "{e}");
+    }
+
+    #[test]
+    fn a_geometry_with_a_small_disk_radius_other_than_one_is_refused() {
+        let c = ConfigFile::parse("box_side = 200\n[[intruder]]\nx = 50\ny = 100\nradius = 10\n")
+            .unwrap();
+        let e = c.configuration(5.0).unwrap_err().to_string();
+        assert!(
+            e.contains("`radius` = 5") && e.contains("units of the small-disk radius"),
+            "{e}"
+        );
+        assert!(c.configuration(1.0).unwrap().is_some());
     }
 
     #[test]
