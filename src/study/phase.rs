@@ -373,13 +373,23 @@ fn check_flags(settings: &PhaseSettings) -> crate::Result<()> {
         ));
     }
     // The pair at its smallest distance (2R + 2) must fit with one disk diameter to the images: L >= 4R + 4.
-    let least = 4.0 * settings.radius + 4.0;
-    if !(settings.box_side.is_finite() && settings.box_side >= least) {
+    if !(settings.box_side.is_finite() && settings.box_side > 0.0) {
         return Err(Error::out_of_range(
             "--box-side",
             settings.box_side,
+            "box_side > 0 (finite, in r)",
+        ));
+    }
+    // Either length can be the one to change: name both.
+    let least = 4.0 * settings.radius + 4.0;
+    if settings.box_side < least {
+        return Err(Error::invalid(
+            "--box-side / --radius",
             format!(
-                "box_side >= 4R + 4 = {} (finite, in r; the pair with its images and a disk diameter between)",
+                "the box (side {}) must hold the pair of radius {} at its smallest distance with a disk diameter \
+                 to the images: box_side >= 4 radius + 4 = {} (in r)",
+                crate::error::show_value(settings.box_side),
+                crate::error::show_value(settings.radius),
                 crate::error::show_value(least)
             ),
         ));

@@ -175,8 +175,8 @@ fn phase_names_a_bad_fixed_value_box_or_radius_as_the_flag() {
         (&["--others", "1000"][..], "`--others` = 1000", "[22, 178]"),
         (
             &["--box-side", "20"][..],
-            "`--box-side` = 20",
-            "box_side >= 4R + 4 = 44",
+            "`--box-side / --radius`",
+            "box_side >= 4 radius + 4 = 44",
         ),
         (&["--radius", "0"][..], "`--radius` = 0", "radius > 0"),
         (

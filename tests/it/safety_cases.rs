@@ -152,7 +152,7 @@ fn bad_values_of_phase_field_state_and_structure_flags_are_named_errors() {
         ),
         (
             &["phase", "--nx", "3", "--ny", "3", "--others", "500"],
-            "invalid parameter `--others`: value 500",
+            "`--others` = 500 is out of range",
             "panicked",
         ),
         (
