@@ -2,7 +2,9 @@
 //! (docs/theory.md sections 6.3 and 6.5; [`crate::study::force`]).
 
 use crate::cli::flags::{ModelFlags, OutputFolderFlags, OutputFormat};
-use crate::study::force::{compute, compute_from_structure, pair_line, write, CSV_FILE};
+use crate::study::force::{
+    compute, compute_from_structure, pair_line, write, ForceReport, CSV_FILE,
+};
 use crate::study::model::Resolved;
 use std::path::Path;
 use std::path::PathBuf;
@@ -39,8 +41,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let report = compute(&resolved)?;
     match args.format {
-        OutputFormat::Text => {}
-        OutputFormat::Csv => return Ok(write(None, &args.config, &resolved, &report)?),
+        OutputFormat::Text => print_table(&resolved, &args.config, &report),
+        OutputFormat::Csv => write(None, &args.config, &resolved, &report)?,
         OutputFormat::Json => {
             let json = serde_json::json!({
                 "conventions": crate::study::model::CONVENTIONS,
@@ -49,10 +51,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 "pair_force": report.pair,
             });
             println!("{}", serde_json::to_string_pretty(&json)?);
-            return Ok(());
         }
     }
-    for line in &resolved.header_lines(&args.config)[1..] {
+    // --out writes its file whatever standard output shows; the note goes to standard error when standard output
+    // carries CSV or JSON, so that it stays machine-readable.
+    if let Some(dir) = out {
+        let path = dir.join(CSV_FILE);
+        write(Some(&path), &args.config, &resolved, &report)?;
+        if args.format == OutputFormat::Text {
+            println!("wrote {}", path.display());
+        } else {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// The forces as a table on standard output.
+fn print_table(resolved: &Resolved, config: &Path, report: &ForceReport) {
+    for line in &resolved.header_lines(config)[1..] {
         println!("{line}");
     }
     println!(
@@ -75,12 +92,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(pair) = report.pair {
         println!("{}", pair_line(pair));
     }
-    if let Some(dir) = out {
-        let path = dir.join(CSV_FILE);
-        write(Some(&path), &args.config, &resolved, &report)?;
-        println!("wrote {}", path.display());
-    }
-    Ok(())
 }
 
 /// `force --structure RUN`: the forces from the run's measured structure factors, with errors.

@@ -664,3 +664,39 @@ fn every_printing_command_survives_a_closed_or_full_standard_output() {
         }
     }
 }
+
+/// `force --out DIR --format csv|json` wrote no `forces.csv` (the CSV or JSON went to standard output only, and
+/// DIR was left empty); `nonadditivity` wrote its file. Now `--out` writes its file whatever the format.
+#[test]
+fn force_out_writes_its_csv_whatever_the_stdout_format() {
+    let base = scratch("force-out-format");
+    for format in ["text", "csv", "json"] {
+        let dir = base.join(format);
+        let o = run_cli(&[
+            "force",
+            "data/configs/reference.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--format",
+            format,
+        ]);
+        assert!(o.status.success(), "{format}: {}", stderr(&o));
+        let csv = std::fs::read_to_string(dir.join("forces.csv"))
+            .unwrap_or_else(|e| panic!("{format}: no forces.csv: {e}"));
+        assert!(csv.starts_with("# grancasimir"), "{format}: {csv}");
+        assert!(
+            csv.contains("intruder,x,y,radius,f_x,f_y"),
+            "{format}: {csv}"
+        );
+        let out = String::from_utf8_lossy(&o.stdout);
+        match format {
+            "csv" => assert!(out.starts_with("# grancasimir"), "{out}"),
+            "json" => {
+                let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+                assert!(v["forces"].is_array(), "{out}");
+            }
+            _ => assert!(out.contains("wrote"), "{out}"),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
