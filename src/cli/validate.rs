@@ -169,7 +169,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Ok(());
     }
     if let Some(sources) = &args.compare_geometry {
-        let written = crate::study::validate::compare_geometry(sources, args.out.as_deref())?;
+        let written = crate::study::validate::compare_geometry(sources, args.out.as_deref(), &say)?;
         print_report(&written);
         if let Some(dir) = &args.out {
             eprintln!(

@@ -37,8 +37,19 @@ impl SeriesStatistics {
         }
     }
 
+    /// The standard error of the mean, or `None` where it cannot be estimated: from fewer than two samples
+    /// (`standard_error` then holds 0, which is no error bar).
+    pub fn error(&self) -> Option<f64> {
+        (self.samples >= 2).then_some(self.standard_error)
+    }
+
     /// Combine independent replicas: samples pooled for the mean and sigma, standard errors combined as
-    /// `sqrt(sum_k (n_k se_k)^2) / sum_k n_k`.
+    /// `sqrt(sum_k (n_k se_k)^2) / sum_k n_k`. A replica of a single sample has no error of its own (its
+    /// `standard_error` 0 is no error bar): if any replica has one sample, the error comes from the scatter of
+    /// the replica means instead, `sqrt(K / (K - 1) sum_k (w_k (m_k - m))^2)` over the `K` replicas with samples,
+    /// `w_k = n_k / sum_k n_k` (for equal replicas the standard error of `K` independent means), so that the
+    /// combined error is estimated whenever there are two samples in all ([`SeriesStatistics::error`]) and never
+    /// a false 0.
     pub fn combine(parts: &[SeriesStatistics]) -> Self {
         let total: usize = parts.iter().map(|p| p.samples).sum();
         if total == 0 {
@@ -46,12 +57,16 @@ impl SeriesStatistics {
         }
         let nt = total as f64;
         let mean = parts.iter().map(|p| p.samples as f64 * p.mean).sum::<f64>() / nt;
-        let se = parts
-            .iter()
-            .map(|p| (p.samples as f64 * p.standard_error).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            / nt;
+        let se = if parts.iter().any(|p| p.samples == 1) {
+            between_replica_error(parts, mean, nt)
+        } else {
+            parts
+                .iter()
+                .map(|p| (p.samples as f64 * p.standard_error).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                / nt
+        };
         let ss: f64 = parts
             .iter()
             .map(|p| {
@@ -70,6 +85,21 @@ impl SeriesStatistics {
             },
         }
     }
+}
+
+/// The standard error of the sample-weighted mean `mean` of independent replicas from the scatter of their
+/// means (replicas without samples left out; 0 from fewer than two replicas with samples, where the combined
+/// series has a single sample).
+fn between_replica_error(parts: &[SeriesStatistics], mean: f64, total: f64) -> f64 {
+    let with_samples = parts.iter().filter(|p| p.samples > 0);
+    let k = with_samples.clone().count() as f64;
+    if k < 2.0 {
+        return 0.0;
+    }
+    let sum: f64 = with_samples
+        .map(|p| (p.samples as f64 / total * (p.mean - mean)).powi(2))
+        .sum();
+    (k / (k - 1.0) * sum).sqrt()
 }
 
 /// Standard error of the mean of a correlated series by block averaging (Flyvbjerg & Petersen 1989): the
@@ -130,6 +160,41 @@ mod tests {
             .collect();
         let naive = 1.0 / (1024f64).sqrt();
         assert!(block_standard_error(&v) > 3.0 * naive);
+    }
+
+    #[test]
+    fn replicas_of_one_sample_get_their_error_from_the_scatter_of_the_replicas() {
+        // Two replicas of one interval each: each has no error of its own (it printed `+- 0.00000`).
+        let one = |v: f64| SeriesStatistics::of(&[v]);
+        assert_eq!(one(3.0).error(), None);
+        let c = SeriesStatistics::combine(&[one(1.0), one(3.0)]);
+        assert_eq!(c.samples, 2);
+        assert_eq!(c.mean, 2.0);
+        // The standard error of two independent values: s / sqrt(2) = sqrt(2) / sqrt(2) = 1.
+        assert!((c.error().unwrap() - 1.0).abs() < 1e-15, "{c:?}");
+        assert_eq!(
+            c.standard_error,
+            SeriesStatistics::of(&[1.0, 3.0]).standard_error
+        );
+        let four = SeriesStatistics::combine(&[one(1.0), one(2.0), one(4.0), one(5.0)]);
+        let naive = SeriesStatistics::of(&[1.0, 2.0, 4.0, 5.0]).sigma / 2.0;
+        assert!((four.standard_error - naive).abs() < 1e-15, "{four:?}");
+        // One replica of one sample, or with an empty one: no error at all.
+        let lone = SeriesStatistics::combine(&[one(1.0), SeriesStatistics::default()]);
+        assert_eq!((lone.samples, lone.error()), (1, None));
+        // A replica of one sample among longer ones: the scatter of the means, not the 0 of the short one.
+        let mixed = SeriesStatistics::combine(&[SeriesStatistics::of(&[1.0, 1.5, 0.5]), one(5.0)]);
+        assert!(mixed.error().unwrap() > 1.0, "{mixed:?}");
+    }
+
+    #[test]
+    fn replicas_of_two_or_more_samples_combine_their_block_errors_as_before() {
+        let a = SeriesStatistics::of(&[1.0, 2.0, 3.0, 2.5]);
+        let b = SeriesStatistics::of(&[4.0, 5.0]);
+        let c = SeriesStatistics::combine(&[a, b]);
+        let expected =
+            ((4.0 * a.standard_error).powi(2) + (2.0 * b.standard_error).powi(2)).sqrt() / 6.0;
+        assert_eq!(c.standard_error.to_bits(), expected.to_bits());
     }
 
     #[test]

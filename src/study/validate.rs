@@ -139,13 +139,21 @@ pub fn rebuild(
 }
 
 /// The geometry comparison of `sources` as Markdown, written with its CSVs to `out` if given (the files are
-/// returned).
+/// returned); `say` hears of each force component left out of the fits for want of a standard error.
 ///
 /// # Errors
-/// A source that cannot be read, a file that cannot be written.
-pub fn compare_geometry(sources: &[PathBuf], out: Option<&Path>) -> anyhow::Result<Written> {
+/// A source that cannot be read, sources without a single component with a standard error, a file that cannot
+/// be written.
+pub fn compare_geometry(
+    sources: &[PathBuf],
+    out: Option<&Path>,
+    say: &dyn Fn(&str),
+) -> anyhow::Result<Written> {
     use crate::validation::geometry::GeometryComparison;
     let comparison = GeometryComparison::new(sources)?;
+    for line in &comparison.skipped {
+        say(&format!("warning: {line}"));
+    }
     let markdown = format!(
         "# Geometry rules against the MD\n\nCommand `{}`, {}.\n\n{}",
         this_command(),

@@ -48,7 +48,7 @@ pub struct ForcePoint {
     pub intervals: usize,
     /// Mean force `(F_x, F_y)` on the intruder (T_0/r).
     pub force: [f64; 2],
-    /// Standard errors (T_0/r).
+    /// Standard errors (T_0/r); NaN where none could be estimated (fewer than two intervals in all).
     pub error: [f64; 2],
 }
 
@@ -114,7 +114,7 @@ pub fn fit(rule: GeometryRule, points: &[ForcePoint], theory: &[[f64; 2]]) -> Ru
     let mut pairs = Vec::with_capacity(2 * points.len());
     for (p, t) in points.iter().zip(theory) {
         for axis in 0..2 {
-            if p.error[axis] > 0.0 {
+            if has_error(p.error[axis]) {
                 pairs.push((p.force[axis], t[axis], p.error[axis]));
             }
         }
@@ -177,11 +177,21 @@ pub fn validate_folder_points(dir: &Path) -> Result<Vec<ForcePoint>> {
                 temperature_ratio: outcome.temperature_ratio.mean,
                 intervals: outcome.intervals,
                 force: [f.force_x.mean, f.force_y.mean],
-                error: [f.force_x.standard_error, f.force_y.standard_error],
+                error: [estimated(&f.force_x), estimated(&f.force_y)],
             });
         }
     }
     Ok(points)
+}
+
+/// The standard error of a force component, NaN where it cannot be estimated (one interval in all).
+fn estimated(s: &SeriesStatistics) -> f64 {
+    s.error().unwrap_or(f64::NAN)
+}
+
+/// Whether a component has an error to weigh it by in the fits (positive and finite).
+fn has_error(error: f64) -> bool {
+    error.is_finite() && error > 0.0
 }
 
 #[derive(Debug, Deserialize)]
@@ -262,7 +272,7 @@ pub fn md_folder_points(dir: &Path) -> Result<Vec<ForcePoint>> {
             temperature_ratio: temperature.mean,
             intervals: fx.samples,
             force: [fx.mean, fy.mean],
-            error: [fx.standard_error, fy.standard_error],
+            error: [estimated(&fx), estimated(&fy)],
         });
     }
     Ok(points)
@@ -389,6 +399,8 @@ pub struct GeometryComparison {
     pub theory: Vec<Vec<[f64; 2]>>,
     /// The fits, in [`GeometryRule::ALL`] order.
     pub fits: Vec<RuleFit>,
+    /// The components left out of the fits for want of a standard error, each named.
+    pub skipped: Vec<String>,
 }
 
 impl GeometryComparison {
@@ -404,6 +416,32 @@ impl GeometryComparison {
                 "the folders hold no measured intruder forces",
             ));
         }
+        // A component without a standard error (one interval in all) cannot enter a chi^2: it is left out and
+        // named; with none left there is nothing to fit.
+        let mut skipped = Vec::new();
+        for p in &points {
+            for (axis, component) in ["F_x", "F_y"].iter().enumerate() {
+                if !has_error(p.error[axis]) {
+                    skipped.push(format!(
+                        "{component} on intruder {} of {} ({}): {} interval(s), no standard error; left out of the fits",
+                        p.name(),
+                        p.label,
+                        p.source,
+                        p.intervals
+                    ));
+                }
+            }
+        }
+        if skipped.len() == 2 * points.len() {
+            return Err(Error::invalid(
+                "geometry sources",
+                format!(
+                    "none of the {} force components of the folders has a standard error (each needs at least two \
+                     measured intervals, over all replicas), so no rule can be fitted: run longer",
+                    2 * points.len()
+                ),
+            ));
+        }
         let theory: Vec<Vec<[f64; 2]>> = GeometryRule::ALL
             .iter()
             .map(|&rule| theory_forces(&points, rule))
@@ -417,6 +455,7 @@ impl GeometryComparison {
             points,
             theory,
             fits,
+            skipped,
         })
     }
 
@@ -571,7 +610,7 @@ impl GeometryComparison {
         for (i, p) in self.points.iter().enumerate() {
             let c = p.configuration.intruders()[p.index].center;
             m.push_str(&format!(
-                "| {} {} | {} | ({}, {}) | {} | {:+.4} +- {:.4} | {:+.4} +- {:.4} |",
+                "| {} {} | {} | ({}, {}) | {} | {:+.4} +- {} | {:+.4} +- {} |",
                 p.source,
                 if p.label == "md" { "" } else { &p.label },
                 p.name(),
@@ -579,15 +618,32 @@ impl GeometryComparison {
                 c[1],
                 p.intervals,
                 p.force[0],
-                p.error[0],
+                shown_error(p.error[0]),
                 p.force[1],
-                p.error[1]
+                shown_error(p.error[1])
             ));
             for t in &self.theory {
                 m.push_str(&format!(" ({:+.4}, {:+.4}) |", t[i][0], t[i][1]));
             }
             m.push('\n');
         }
+        if !self.skipped.is_empty() {
+            m.push_str("\nLeft out of the fits (no standard error):\n\n");
+            for line in &self.skipped {
+                m.push_str(&format!("* {line}\n"));
+            }
+        }
         m
+    }
+}
+
+/// An error as the Markdown table shows it: `n/a` where none was estimated.
+fn shown_error(error: f64) -> String {
+    if has_error(error) {
+        format!("{error:.4}")
+    } else if error == 0.0 {
+        "0.0000".into()
+    } else {
+        "n/a".into()
     }
 }

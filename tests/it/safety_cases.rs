@@ -700,3 +700,71 @@ fn force_out_writes_its_csv_whatever_the_stdout_format() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// Replicas of one interval each printed a zero error bar (`F_x = -0.80121 +- 0.00000`, a single replica
+/// `+- n/a`): each replica's error, undefined from one interval, was summed as 0. The error now comes from the
+/// scatter of the replicas; with one interval in all it stays unavailable, and `validate --compare-geometry`
+/// refuses a run without a single error (it wrote NaN fits) and names the components it leaves out.
+#[test]
+fn replicas_of_one_interval_get_an_honest_error_and_the_geometry_fit_needs_errors() {
+    let base = scratch("one-interval-replicas");
+    let config = tiny_config(&base);
+    let short = ["--tau", "1", "--warmup", "1", "--intervals", "1"];
+    let two = base.join("two");
+    let o = md(
+        &config,
+        &two,
+        &[&short[..], &["--replicas", "2"][..]].concat(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        out.contains("F_x = ") && !out.contains("+- 0.00000") && !out.contains("+- n/a"),
+        "{out}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(two.join("summary.json")).unwrap()).unwrap();
+    let fx = &summary["results"]["forces"][0]["force_x"];
+    assert_eq!(fx["samples"], 2, "{fx}");
+    assert!(fx["standard_error"].as_f64().unwrap() > 0.0, "{fx}");
+    let one = base.join("one");
+    let o = md(&config, &one, &short);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("+- n/a"));
+    // One interval in all: no error to fit with, refused before anything is written.
+    let report = base.join("report");
+    let o = run_cli(&[
+        "validate",
+        "--compare-geometry",
+        one.to_str().unwrap(),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("standard error") && e.contains("geometry sources"),
+        "{e}"
+    );
+    assert!(!report.exists());
+    // With the two-replica run: fitted, the one-interval components left out by name.
+    let both = format!("{},{}", one.display(), two.display());
+    let o = run_cli(&[
+        "validate",
+        "--compare-geometry",
+        &both,
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains("warning: F_x on intruder") && e.contains("left out of the fits"),
+        "{e}"
+    );
+    let fits = std::fs::read_to_string(report.join("geometry-fits.csv")).unwrap();
+    assert!(!fits.contains("NaN"), "{fits}");
+    let md_report = String::from_utf8_lossy(&o.stdout);
+    assert!(md_report.contains("+- n/a") && md_report.contains("Left out of the fits"));
+    let _ = std::fs::remove_dir_all(&base);
+}
