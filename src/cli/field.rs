@@ -73,8 +73,9 @@ pub struct Args {
     /// Extra start points, x,y;x,y;...
     #[arg(long, value_parser = parse_point, value_delimiter = ';', allow_hyphen_values = true)]
     pub start: Option<Vec<[f64; 2]>>,
-    /// Table points, x,y;x,y;... named A, B, C, ... [default: four generic points around the configuration,
-    /// off its symmetry lines (docs/commands.md, `field`)].
+    /// Table points, x,y;x,y;... named A, B, C, ..., each outside the excluded zones [default: four generic
+    /// points around the configuration, off its symmetry lines, less any in an excluded zone (docs/commands.md,
+    /// `field`)].
     #[arg(long, value_parser = parse_point, value_delimiter = ';', allow_hyphen_values = true)]
     pub points: Option<Vec<[f64; 2]>>,
     /// Relative and absolute (in r) per-step tolerance of the Dormand-Prince trajectories.
@@ -120,11 +121,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
     check_plot_paths(&settings.plot)?;
     let resolved = settings.model.resolve(&settings.config)?;
+    // Every check before the output folder is made (execute_with checks again, for its other callers).
+    study::check(&settings, &resolved)?;
     args.output.prepare(&crate::study::suffixed_names(
         CSV_STEM,
         &study::CSV_SUFFIXES,
     ))?;
     let output = study::execute_with(&settings, &resolved, &TerminalProgress::new())?;
+    crate::cli::print_warnings(&output.warnings);
     print_summary(&output);
     println!("points (|F| in T_0/r, angle from +x in degrees):");
     for p in &output.table {

@@ -122,6 +122,8 @@ pub struct FieldOutput {
     pub map: FieldMap,
     /// |F| and angle at the named points.
     pub table: Vec<PointForce>,
+    /// Default table points left out, each with why (the field has no value there).
+    pub warnings: Vec<String>,
     /// The window (x0, x1, y0, y1; r).
     pub window: [f64; 4],
     /// Files written.
@@ -245,7 +247,7 @@ pub fn execute_with(
     resolved: &Resolved,
     progress: &dyn Progress,
 ) -> anyhow::Result<FieldOutput> {
-    check_settings(settings, resolved)?;
+    check(settings, resolved)?;
     let configuration = &resolved.configuration;
     let (centre, s) = centroid_and_extent(configuration);
     let window = settings
@@ -296,18 +298,11 @@ pub fn execute_with(
         &|n| progress.advance(n),
     );
     progress.end();
-    let points = settings
-        .points
-        .clone()
-        .unwrap_or_else(|| default_points(centre, s));
-    let table: Vec<PointForce> = points
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| PointForce::new(point_name(i), p, field.force(p)))
-        .collect();
+    let (table, warnings) = table_points(settings, &field, centre, s)?;
     let mut output = FieldOutput {
         map,
         table,
+        warnings,
         window,
         files: Vec::new(),
     };
@@ -330,7 +325,74 @@ pub fn execute_with(
     Ok(output)
 }
 
-/// The checks of the settings against the resolved configuration, before any work.
+/// Every check of the settings against the resolved configuration, before any work (and before an output folder
+/// is made): the ranges, and a force at every `points` table point. Returns the warnings of default table points
+/// that will be left out (the field has no value there).
+///
+/// # Errors
+/// A value out of range, naming the flag; a `points` point in an excluded zone or where the test intruder does
+/// not fit, naming `--points`, the point and why.
+pub fn check(settings: &FieldSettings, resolved: &Resolved) -> crate::Result<Vec<String>> {
+    check_settings(settings, resolved)?;
+    let field = TestIntruderField::new(
+        &resolved.table,
+        &resolved.configuration,
+        settings.test_radius,
+        settings.exclusion_factor,
+    );
+    let (centre, s) = centroid_and_extent(&resolved.configuration);
+    Ok(table_points(settings, &field, centre, s)?.1)
+}
+
+/// The table: |F| and angle at each `points` point (one where the field has no value is an error naming
+/// `--points`), or at the [`default_points`] (one where the field has no value, such as a point inside the
+/// exclusion zone of a single intruder, is left out with a warning; the others keep their names).
+fn table_points(
+    settings: &FieldSettings,
+    field: &TestIntruderField,
+    centre: [f64; 2],
+    s: f64,
+) -> crate::Result<(Vec<PointForce>, Vec<String>)> {
+    let why = |p: [f64; 2]| {
+        field
+            .undefined_at(p)
+            .unwrap_or_else(|| "the field has no value there".into())
+    };
+    let mut table = Vec::new();
+    let mut warnings = Vec::new();
+    match &settings.points {
+        Some(points) => {
+            for (i, &p) in points.iter().enumerate() {
+                let name = point_name(i);
+                let Some(force) = field.force(p) else {
+                    return Err(Error::invalid(
+                        "--points",
+                        format!("point {name} = ({}, {}): {}", p[0], p[1], why(p)),
+                    ));
+                };
+                table.push(PointForce::new(name, p, Some(force)));
+            }
+        }
+        None => {
+            for (i, p) in default_points(centre, s).into_iter().enumerate() {
+                let name = point_name(i);
+                match field.force(p) {
+                    Some(force) => table.push(PointForce::new(name, p, Some(force))),
+                    None => warnings.push(format!(
+                        "default table point {name} = ({:.2}, {:.2}) left out (--points chooses the table \
+                         points): {}",
+                        p[0],
+                        p[1],
+                        why(p)
+                    )),
+                }
+            }
+        }
+    }
+    Ok((table, warnings))
+}
+
+/// The checks of the ranges of the settings against the resolved configuration.
 fn check_settings(settings: &FieldSettings, resolved: &Resolved) -> crate::Result<()> {
     if resolved.configuration.intruders().is_empty() {
         return Err(Error::invalid(

@@ -768,3 +768,74 @@ fn replicas_of_one_interval_get_an_honest_error_and_the_geometry_fit_needs_error
     assert!(md_report.contains("+- n/a") && md_report.contains("Left out of the fits"));
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `field --points` inside an intruder or its exclusion zone printed `|F| = NaN` with exit 0, and so did a
+/// default table point that fell in the exclusion zone of a single intruder. A given point there is now an error
+/// naming `--points`, the point and why (before any folder is made); a default one is left out with a warning.
+#[test]
+fn field_table_points_in_an_excluded_zone_are_refused_or_left_out() {
+    let base = scratch("field-points");
+    let single = base.join("single.toml");
+    std::fs::write(
+        &single,
+        "phi = 0.24\nalpha = 0.8\nbox_side = 200.0\n[[intruder]]\nname = \"A\"\nx = 100.0\ny = 100.0\n\
+         radius = 10.0\n",
+    )
+    .unwrap();
+    let out = base.join("out");
+    for (config, point) in [
+        ("data/configs/square.toml", "70,70"),
+        ("data/configs/square.toml", "60,95"),
+        (single.to_str().unwrap(), "100,125"),
+    ] {
+        let o = run_cli(&[
+            "field",
+            config,
+            "--grid",
+            "4x4",
+            "--seeds",
+            "1",
+            "--points",
+            &format!("150,20;{point}"),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{point}: {e}");
+        let (x, y) = point.split_once(',').unwrap();
+        assert!(
+            e.contains("`--points`")
+                && e.contains(&format!("point B = ({x}, {y})"))
+                && e.contains("excluded zone of intruder"),
+            "{point}: {e}"
+        );
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("NaN"));
+        assert!(
+            !out.exists(),
+            "{point}: the folder was made before the check"
+        );
+    }
+    // A single intruder: the default point D = (103, 88) lies in its zone (centre distance 12.4 < 30).
+    let o = run_cli(&[
+        "field",
+        single.to_str().unwrap(),
+        "--grid",
+        "4x4",
+        "--seeds",
+        "1",
+    ]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains("warning: default table point D = (103.00, 88.00) left out")
+            && e.contains("excluded zone of intruder A"),
+        "{e}"
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(!stdout.contains("NaN"), "{stdout}");
+    assert!(
+        stdout.contains("  A (") && stdout.contains("  C (") && !stdout.contains("  D ("),
+        "{stdout}"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

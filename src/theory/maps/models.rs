@@ -90,12 +90,57 @@ impl<'a> TestIntruderField<'a> {
 
     /// Whether the point is excluded.
     pub fn is_excluded(&self, position: [f64; 2]) -> bool {
+        self.excluding(position).is_some()
+    }
+
+    /// The first fixed intruder whose exclusion zone holds the point, with the centre distance (periodic
+    /// minimum image), if any.
+    pub fn excluding(&self, position: [f64; 2]) -> Option<(usize, f64)> {
         let l = self.fixed.box_side();
-        self.fixed.intruders().iter().enumerate().any(|(i, c)| {
-            let dx = minimum_image(position[0] - c.center[0], l);
-            let dy = minimum_image(position[1] - c.center[1], l);
-            dx.hypot(dy) < self.exclusion_radius(i)
-        })
+        self.fixed
+            .intruders()
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let dx = minimum_image(position[0] - c.center[0], l);
+                let dy = minimum_image(position[1] - c.center[1], l);
+                (i, dx.hypot(dy))
+            })
+            .find(|&(i, d)| d < self.exclusion_radius(i))
+    }
+
+    /// Why the field has no value at `position` (the reason [`TestIntruderField::force`] gives `None`), or `None`
+    /// where it has one: the exclusion zone of a fixed intruder, a test intruder that cannot be placed there, or
+    /// a failed force computation.
+    pub fn undefined_at(&self, position: [f64; 2]) -> Option<String> {
+        if let Some((i, d)) = self.excluding(position) {
+            let c = &self.fixed.intruders()[i];
+            return Some(format!(
+                "it lies in the excluded zone of intruder {} at ({}, {}): centre distance {d:.4} < {} (R_{} + \
+                 R_test) = {} (the short-range zone the theory does not describe; --exclusion-factor sets it)",
+                c.name,
+                c.center[0],
+                c.center[1],
+                self.exclusion_factor,
+                c.name,
+                self.exclusion_radius(i)
+            ));
+        }
+        if !(position[0].is_finite() && position[1].is_finite()) {
+            return Some("it is not finite".into());
+        }
+        let l = self.fixed.box_side();
+        let wrapped = [position[0].rem_euclid(l), position[1].rem_euclid(l)];
+        let mut intruders = self.fixed.intruders().to_vec();
+        intruders.push(Intruder::new("test", wrapped[0], wrapped[1], self.radius));
+        match Configuration::new(l, intruders, 1.0) {
+            Err(e) => Some(format!("the test intruder cannot be placed there: {e}")),
+            Ok(configuration) => self
+                .table
+                .force_on(&configuration, configuration.intruders().len() - 1)
+                .err()
+                .map(|e| format!("the force there cannot be computed: {e}")),
+        }
     }
 
     /// Force on the test intruder at `position` (T_0/r), or `None` if the point is excluded or the configuration
