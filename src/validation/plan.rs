@@ -41,6 +41,7 @@ pub struct ValidationPlan {
     /// Centre distance D_AB of the pair (r).
     pub distance: f64,
     /// Distance of the third intruder of the triples (D on the y axis, C on the x axis), centre to centre from A.
+    #[serde(deserialize_with = "exactly_two")]
     pub triple_distances: [f64; 2],
     /// Quick mode: minutes of simulation in all (split over the points by `weights`).
     pub quick_minutes: f64,
@@ -109,6 +110,16 @@ impl Default for ValidationPlan {
 
 fn is_normal(rule: &GeometryRule) -> bool {
     *rule == GeometryRule::Normal
+}
+
+/// A pair of numbers from an array of exactly two (serde's fixed-size arrays take the first two of a longer
+/// array and drop the rest without a word).
+fn exactly_two<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> std::result::Result<[f64; 2], D::Error> {
+    let values = Vec::<f64>::deserialize(deserializer)?;
+    <[f64; 2]>::try_from(values.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(values.len(), &"an array of length 2"))
 }
 
 /// A finished pair point of an earlier validation (plan key `pair_references`).
@@ -227,6 +238,13 @@ impl ValidationPlan {
                 "checkpoint_minutes",
                 self.checkpoint_minutes,
                 "0 <= checkpoint_minutes <= 525600 (0: after every chunk of intervals)",
+            ));
+        }
+        if !(self.target_error.is_finite() && self.target_error >= 0.0) {
+            return Err(Error::out_of_range(
+                "target_error",
+                self.target_error,
+                "target_error >= 0 (finite, T_0/r; 0: no target)",
             ));
         }
         if self.replicas > 4096 {
@@ -568,6 +586,40 @@ distance = 5.0
         )
         .unwrap();
         bulk.validate().unwrap();
+    }
+
+    #[test]
+    fn target_error_and_triple_distances_are_checked_like_the_flags() {
+        // target_error = -1 was accepted (the flag --target-error -1 is refused).
+        for text in [
+            "target_error = -1.0",
+            "target_error = nan",
+            "target_error = inf",
+        ] {
+            let plan: ValidationPlan = toml::from_str(text).unwrap();
+            let e = plan.validate().unwrap_err().to_string();
+            assert!(
+                e.contains("`target_error`") && e.contains(">= 0"),
+                "{text}: {e}"
+            );
+        }
+        let plan: ValidationPlan = toml::from_str("target_error = 0.05").unwrap();
+        plan.validate().unwrap();
+        // Three distances were cut to the first two without a word; one was already refused.
+        for text in [
+            "triple_distances = [30.0, 70.0, 80.0]",
+            "triple_distances = [30.0]",
+        ] {
+            let e = toml::from_str::<ValidationPlan>(text)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("triple_distances") && e.contains("expected an array of length 2"),
+                "{text}: {e}"
+            );
+        }
+        let plan: ValidationPlan = toml::from_str("triple_distances = [30.0, 80.0]").unwrap();
+        assert_eq!(plan.triple_distances, [30.0, 80.0]);
     }
 
     #[test]

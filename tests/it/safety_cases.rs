@@ -839,3 +839,49 @@ fn field_table_points_in_an_excluded_zone_are_refused_or_left_out() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// Plan keys were checked less strictly than the flags: `target_error = -1` was accepted (`--target-error -1` is
+/// refused) and `triple_distances = [30, 70, 80]` silently cut to `[30, 70]`. Both are refused naming the key
+/// and the file, before any folder is made.
+#[test]
+fn plan_target_error_and_triple_distances_are_checked_like_the_flags() {
+    let base = scratch("plan-keys");
+    let out = base.join("run");
+    for (line, says) in [
+        (
+            "target_error = -1.0",
+            "parameter `target_error` = -1 is out of range",
+        ),
+        (
+            "target_error = inf",
+            "parameter `target_error` = inf is out of range",
+        ),
+        (
+            "triple_distances = [30.0, 70.0, 80.0]",
+            "expected an array of length 2",
+        ),
+    ] {
+        let plan = base.join("plan.toml");
+        std::fs::write(&plan, format!("{line}\nquick_minutes = 0.02\n")).unwrap();
+        let o = run_cli(&[
+            "validate",
+            "--plan",
+            plan.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{line}: {e}");
+        assert!(
+            e.contains(says) && e.contains(&format!("configuration file {}", plan.display())),
+            "{line}: {e}"
+        );
+        if line.starts_with("triple") {
+            assert!(e.contains("triple_distances"), "{e}");
+        } else {
+            assert!(e.contains("target_error >= 0"), "{e}");
+        }
+        assert!(!out.exists());
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
