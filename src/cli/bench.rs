@@ -21,7 +21,7 @@ pub struct Args {
     /// Only the two reference systems.
     #[arg(long)]
     pub reference_only: bool,
-    /// Repetitions per system; the median rate is printed.
+    /// Repetitions per system (1 to 1000); the median rate is printed.
     #[arg(long, default_value_t = 1)]
     pub repeat: usize,
     /// Kick rate (kicks per disk per Enskog collision time).
@@ -53,8 +53,19 @@ pub struct Args {
     pub no_memory_profile: bool,
 }
 
+/// The most repetitions per system (`--repeat`).
+pub const MAX_REPEAT: usize = 1000;
+
 /// Run `grancasimir bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if !(1..=MAX_REPEAT).contains(&args.repeat) {
+        return Err(crate::Error::out_of_range(
+            "--repeat",
+            args.repeat as f64,
+            format!("1 <= repeat <= {MAX_REPEAT} (repetitions per system)"),
+        )
+        .into());
+    }
     let settings = MdSettings {
         kick_rate: args.kick_rate,
         cell_width: args.cell_width,

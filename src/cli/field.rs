@@ -61,13 +61,13 @@ pub struct Args {
     /// Trajectory start points.
     #[arg(long, value_enum, default_value = "grid")]
     pub trajectories: TrajectoryStarts,
-    /// Seeds per side of the `grid` trajectory starts.
+    /// Seeds per side of the `grid` trajectory starts (1 to 100).
     #[arg(long, default_value_t = 9)]
     pub seeds: usize,
     /// Ring radius (r) [default: 0.9 of the half-width of the window].
     #[arg(long)]
     pub ring_radius: Option<f64>,
-    /// Number of ring points.
+    /// Number of ring points (1 to 10000).
     #[arg(long, default_value_t = 48)]
     pub ring_count: usize,
     /// Extra start points, x,y;x,y;...

@@ -4,7 +4,8 @@
 
 use crate::cli::flags::{ModelFlags, OutputFolderFlags, OutputFormat};
 use crate::study::nonadditivity::{
-    compute, prepare, write, NonadditivityResult, NonadditivitySettings, Sweep, CSV_FILE,
+    check_sweep, compute, prepare, write, NonadditivityResult, NonadditivitySettings, Sweep,
+    CSV_FILE,
 };
 use crate::theory::casimir::Nonadditivity;
 use std::path::PathBuf;
@@ -27,7 +28,7 @@ pub struct Args {
     /// Last x of the sweep (length, r).
     #[arg(long)]
     pub to: Option<f64>,
-    /// Number of sweep points (at least 2).
+    /// Number of sweep points (2 to 100000).
     #[arg(long, default_value_t = 21)]
     pub points: usize,
     /// State-point and model flags.
@@ -107,6 +108,7 @@ fn print_result(result: &NonadditivityResult) {
 /// Run `grancasimir nonadditivity`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
+    check_sweep(&settings)?;
     args.output.prepare(&[CSV_FILE.to_string()])?;
     let prepared = prepare(&settings)?;
     crate::cli::print_warnings(&prepared.resolved.warnings);

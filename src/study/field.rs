@@ -428,15 +428,39 @@ fn check_settings(settings: &FieldSettings, resolved: &Resolved) -> crate::Resul
     if let Some(radius) = settings.ring_radius {
         check_ring_radius(radius)?;
     }
-    if settings.trajectories == TrajectoryStarts::Grid && !(1..=100).contains(&settings.seeds) {
+    // Checked whatever the trajectory starts, like the ring radius.
+    if !(1..=MAX_SEEDS).contains(&settings.seeds) {
         return Err(Error::out_of_range(
             "--seeds",
             settings.seeds as f64,
-            "1..=100",
+            format!("1 <= seeds <= {MAX_SEEDS} (trajectory starts per side of the grid)"),
         ));
+    }
+    if !(1..=MAX_RING_COUNT).contains(&settings.ring_count) {
+        return Err(Error::out_of_range(
+            "--ring-count",
+            settings.ring_count as f64,
+            format!("1 <= ring-count <= {MAX_RING_COUNT} (trajectory starts on the ring)"),
+        ));
+    }
+    if let Some(starts) = &settings.start {
+        if starts.len() > MAX_RING_COUNT {
+            return Err(Error::out_of_range(
+                "--start",
+                starts.len() as f64,
+                format!("at most {MAX_RING_COUNT} extra start points"),
+            ));
+        }
     }
     Ok(())
 }
+
+/// The most grid trajectory starts per side (`--seeds`): 100 x 100 trajectories.
+pub const MAX_SEEDS: usize = 100;
+
+/// The most ring trajectory starts (`--ring-count`), and of extra `--start` points: as many as the largest grid
+/// of starts.
+pub const MAX_RING_COUNT: usize = 10_000;
 
 /// The default window: the bounding box of the fixed centres widened by 4 R_max on each side.
 pub fn default_window(configuration: &Configuration) -> [f64; 4] {

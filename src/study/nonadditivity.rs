@@ -74,6 +74,26 @@ pub enum NonadditivityResult {
     },
 }
 
+/// The most positions of a sweep (`--points`).
+pub const MAX_SWEEP_POINTS: usize = 100_000;
+
+/// Check the sweep's counts, before any work (and before an output folder is made).
+///
+/// # Errors
+/// [`crate::Error::OutOfRange`] naming `--points` unless `2 <= points <= 100000`.
+pub fn check_sweep(settings: &NonadditivitySettings) -> crate::Result<()> {
+    match &settings.sweep {
+        Some(sweep) if !(2..=MAX_SWEEP_POINTS).contains(&sweep.points) => {
+            Err(crate::Error::out_of_range(
+                "--points",
+                sweep.points as f64,
+                format!("2 <= points <= {MAX_SWEEP_POINTS} (positions of the sweep)"),
+            ))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Resolve the configuration and the target.
 ///
 /// # Errors
@@ -96,7 +116,7 @@ pub fn prepare(settings: &NonadditivitySettings) -> anyhow::Result<Prepared> {
 /// Compute the comparison or the sweep.
 ///
 /// # Errors
-/// An unknown intruder to sweep, fewer than 2 points, a failed force computation.
+/// An unknown intruder to sweep, fewer than 2 or more than 100000 points, a failed force computation.
 pub fn compute(
     settings: &NonadditivitySettings,
     prepared: &Prepared,
@@ -109,12 +129,7 @@ pub fn compute(
     };
     let moved = intruder_index(configuration, "--sweep-x", &sweep.intruder)?;
     let (from, to) = (sweep.from, sweep.to);
-    if sweep.points < 2 {
-        anyhow::bail!(
-            "--points {} is out of range: expected at least 2",
-            sweep.points
-        );
-    }
+    check_sweep(settings)?;
     let positions: Vec<f64> = (0..sweep.points)
         .map(|i| from + (to - from) * i as f64 / (sweep.points - 1) as f64)
         .collect();

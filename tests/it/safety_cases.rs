@@ -885,3 +885,77 @@ fn plan_target_error_and_triple_distances_are_checked_like_the_flags() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// Counts without an upper limit ran for hours: `nonadditivity --points 100000000`, `field --ring-count
+/// 100000000`, `field --seeds 100000` (refused only with grid starts), `bench md --repeat 1000000`; `--repeat 0`
+/// ran once. Each is refused at once, naming the flag, its value and the range, before any folder is made.
+#[test]
+fn huge_counts_are_refused_up_front_naming_the_flag_and_range() {
+    let base = scratch("huge-counts");
+    let out = base.join("out");
+    let o_ = out.to_str().unwrap();
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &[
+                "nonadditivity",
+                "data/configs/triple-x.toml",
+                "--target",
+                "A",
+                "--sweep-x",
+                "C",
+                "--from",
+                "10",
+                "--to",
+                "40",
+                "--points",
+                "100000000",
+                "--out",
+                o_,
+            ],
+            "parameter `--points` = 100000000 is out of range: expected 2 <= points <= 100000",
+        ),
+        (
+            &[
+                "field",
+                "--trajectories",
+                "ring",
+                "--ring-count",
+                "100000000",
+                "--out",
+                o_,
+            ],
+            "parameter `--ring-count` = 100000000 is out of range: expected 1 <= ring-count <= 10000",
+        ),
+        (
+            &["field", "--seeds", "100000", "--out", o_],
+            "parameter `--seeds` = 100000 is out of range: expected 1 <= seeds <= 100",
+        ),
+        (
+            &["field", "--trajectories", "ring", "--seeds", "100000"],
+            "parameter `--seeds` = 100000 is out of range",
+        ),
+        (
+            &["field", "--trajectories", "ring", "--ring-count", "0"],
+            "parameter `--ring-count` = 0 is out of range",
+        ),
+        (
+            &["bench", "md", "--quick", "--repeat", "1000000"],
+            "parameter `--repeat` = 1000000 is out of range: expected 1 <= repeat <= 1000",
+        ),
+        (
+            &["bench", "md", "--quick", "--repeat", "0"],
+            "parameter `--repeat` = 0 is out of range: expected 1 <= repeat <= 1000",
+        ),
+    ];
+    for (args, says) in cases {
+        let started = Instant::now();
+        let o = run_cli(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(says), "{args:?}: {e}");
+        assert!(o.stdout.is_empty(), "{args:?}: work began");
+        assert!(started.elapsed() < Duration::from_secs(10), "{args:?}");
+        assert!(!out.exists(), "{args:?}");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
