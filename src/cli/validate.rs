@@ -136,6 +136,14 @@ fn plan_of(args: &Args) -> anyhow::Result<ValidationPlan> {
             value,
             range,
         },
+        // A seed whose replica seeds overflow: the flag if it set the seed, else the plan file's key.
+        Error::InvalidParameter { name, reason } if name == "seed" => {
+            match (args.seed, &args.plan) {
+                (Some(_), _) => Error::invalid("--seed", reason),
+                (None, Some(p)) => crate::config::in_file(Error::invalid(name, reason), p),
+                (None, None) => Error::invalid(name, reason),
+            }
+        }
         other => other,
     })?;
     Ok(plan)

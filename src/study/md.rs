@@ -228,6 +228,8 @@ fn prepare(run: &MdRun) -> anyhow::Result<Prepared> {
         description.settings.checkpoint_minutes = m;
     }
     description.settings.validate().map_err(flag_error)?;
+    // A hand-edited run.json of a resume (a new run's description is checked when it is made).
+    folder::check_seeds(description.settings.seed, description.replicas).map_err(in_run_file)?;
     if run.trajectory.as_ref().is_some_and(|t| t.every == 0) {
         return Err(crate::Error::out_of_range(
             "--every",

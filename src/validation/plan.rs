@@ -283,7 +283,29 @@ impl ValidationPlan {
                 ));
             }
         }
-        self.validate_geometry()
+        self.validate_geometry()?;
+        self.validate_seed()
+    }
+
+    /// The replica seeds `seed + 1000 j + i` ([`ValidationPlan::replica_seed`]) must all fit a `u64`: a seed so
+    /// large that the last of them would pass 2^64 - 1 (and wrap to a small seed) is refused, naming the key.
+    fn validate_seed(&self) -> Result<()> {
+        let points = self.pair_phis.len() + self.structure_phis.len() + 2 * self.triple_phis.len();
+        let offset = 1000 * (points.max(1) as u128 - 1) + (self.replicas.max(1) as u128 - 1);
+        if self.seed as u128 + offset > u64::MAX as u128 {
+            let most = u64::MAX as u128 - offset.min(u64::MAX as u128);
+            return Err(Error::invalid(
+                "seed",
+                format!(
+                    "seed = {}: replica i of point j runs with seed + 1000 j + i, up to seed + {offset} for {points} \
+                     points of {} replicas, which must not pass 2^64 - 1 = {}: expected seed <= {most}",
+                    self.seed,
+                    self.replicas,
+                    u64::MAX
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The geometry keys one at a time, so that an error names the key that breaks the configuration: `box_side`
@@ -620,6 +642,35 @@ distance = 5.0
         }
         let plan: ValidationPlan = toml::from_str("triple_distances = [30.0, 80.0]").unwrap();
         assert_eq!(plan.triple_distances, [30.0, 80.0]);
+    }
+
+    #[test]
+    fn a_seed_whose_replica_seeds_overflow_is_refused_naming_the_key() {
+        // The largest replica seed, seed + 1000 (points - 1) + replicas - 1, must fit a u64 (it wrapped).
+        let default = ValidationPlan::default();
+        let offset =
+            1000 * (default.points().unwrap().len() as u64 - 1) + default.replicas as u64 - 1;
+        let at = |seed: u64| ValidationPlan {
+            seed,
+            ..ValidationPlan::default()
+        };
+        at(u64::MAX - offset).validate().unwrap();
+        assert_eq!(
+            at(u64::MAX - offset).replica_seed(default.points().unwrap().len() - 1, 1),
+            u64::MAX
+        );
+        let e = at(u64::MAX - offset + 1)
+            .validate()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`seed`")
+                && e.contains(&(u64::MAX - offset + 1).to_string())
+                && e.contains(&format!("seed <= {}", u64::MAX - offset)),
+            "{e}"
+        );
+        // The derived seeds of valid plans are unchanged.
+        assert_eq!(default.replica_seed(3, 1), 3002);
     }
 
     #[test]

@@ -959,3 +959,69 @@ fn huge_counts_are_refused_up_front_naming_the_flag_and_range() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `--seed 18446744073709551615 --replicas 2` wrapped replica 1 to seed 0 (a panic in a debug build): the
+/// derived seeds `seed + k` (md) and `seed + 1000 j + i` (validate) must fit a u64, and a seed for which they do
+/// not is refused naming `--seed` and the largest allowed. The seeds of valid runs are unchanged.
+#[test]
+fn seeds_whose_replica_seeds_overflow_are_refused() {
+    let base = scratch("seed-overflow");
+    let config = tiny_config(&base);
+    let out = base.join("md");
+    let o = md(
+        &config,
+        &out,
+        &["--seed", "18446744073709551615", "--replicas", "2"],
+    );
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("invalid parameter `--seed`: seed = 18446744073709551615")
+            && e.contains("expected seed <= 18446744073709551614"),
+        "{e}"
+    );
+    assert!(!out.exists());
+    // The largest seed allowed runs, its replicas with seeds seed and seed + 1.
+    let o = md(
+        &config,
+        &out,
+        &[
+            "--seed",
+            "18446744073709551614",
+            "--replicas",
+            "2",
+            "--intervals",
+            "2",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["results"]["seeds"],
+        serde_json::json!([18446744073709551614u64, 18446744073709551615u64])
+    );
+    // validate: replica i of point j has seed + 1000 j + i.
+    let plan = one_point_plan(&base);
+    let run = base.join("validate");
+    let o = run_cli(&[
+        "validate",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--seed",
+        "18446744073709551615",
+        "--replicas",
+        "2",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("invalid parameter `--seed`: seed = 18446744073709551615")
+            && e.contains("expected seed <= 18446744073709551614"),
+        "{e}"
+    );
+    assert!(!run.exists());
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -173,6 +173,27 @@ pub(super) fn flag_error(e: crate::Error) -> crate::Error {
     }
 }
 
+/// Replica `k` of `replicas` runs with seed `seed + k` ([`RunDescription::seed`]): the last, `seed + replicas - 1`,
+/// must not pass 2^64 - 1 (it wrapped to a small seed, the trajectory of another run).
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] naming `seed`, with the largest seed allowed.
+pub(super) fn check_seeds(seed: u64, replicas: usize) -> crate::Result<()> {
+    let offset = replicas.max(1) as u64 - 1;
+    if seed.checked_add(offset).is_none() {
+        return Err(crate::Error::invalid(
+            "seed",
+            format!(
+                "seed = {seed}: replica k runs with seed + k, up to seed + {offset} for {replicas} replicas, which \
+                 must not pass 2^64 - 1 = {}: expected seed <= {}",
+                u64::MAX,
+                u64::MAX - offset
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The description of a new run as `md` without `--resume` makes it: the state keys, geometry and `[md]` of
 /// `file` (read from `path`, if any) with the overrides of `args` applied, the reference
 /// pair if the file has no geometry; `geometry`, if given, replaces the file's. Every setting is checked (ranges
@@ -258,6 +279,11 @@ pub fn describe_from(
         )
         .into());
     }
+    check_seeds(settings.seed, replicas).map_err(|e| match (args.seed, path) {
+        (Some(_), _) => flag_error(e),
+        (None, Some(path)) => crate::config::in_file(e, path),
+        (None, None) => flag_error(e),
+    })?;
     Ok(RunDescription {
         version: env!("CARGO_PKG_VERSION").to_string(),
         command: std::env::args().collect::<Vec<_>>().join(" "),
