@@ -111,7 +111,7 @@ pub struct StructureOutput {
 }
 
 /// The wavenumbers: the `k` list, else a grid from the settings, else the file's `k` list, else the file's grid,
-/// else the default grid. Every k must be positive and finite.
+/// else the default grid. Every k (every end of a grid) must be finite and in `[1e-9, 1e6]`.
 ///
 /// # Errors
 /// Too many grid points, a bad grid, a k out of range (naming the flag or the file's key).
@@ -137,19 +137,54 @@ pub fn wavenumbers(settings: &StructureSettings, config: &ConfigFile) -> crate::
                 format!("points <= {MAX_POINTS}"),
             ));
         }
-        let grid = log_grid(
-            settings.k_min.or(config.k_min).unwrap_or(DEFAULT_K_MIN),
-            settings.k_max.or(config.k_max).unwrap_or(DEFAULT_K_MAX),
-            points,
-        )?;
-        // A grid point out of range comes from its ends: name them, as flags or as the file's keys.
-        if settings.k_min.is_some() || settings.k_max.is_some() {
-            (grid, "--k-min / --k-max", false)
-        } else if config.k_min.is_some() || config.k_max.is_some() {
-            (grid, "k_min / k_max", true)
+        // The ends first, each named as the flag or the file's key that gave it (a grid point out of range
+        // named neither end and showed a value no one typed); the grid between them is then in range too.
+        let source = |flag: Option<f64>,
+                      key: Option<f64>,
+                      names: [&'static str; 2],
+                      default: f64| match (flag, key) {
+            (Some(k), _) => (k, names[0], false),
+            (None, Some(k)) => (k, names[1], true),
+            (None, None) => (default, names[1], false),
+        };
+        let in_file = |e: Error, from_file: bool| match (&config.source, from_file) {
+            (Some(path), true) => crate::config::in_file(e, path),
+            _ => e,
+        };
+        let (k_min, min_name, min_file) = source(
+            settings.k_min,
+            config.k_min,
+            ["--k-min", "k_min"],
+            DEFAULT_K_MIN,
+        );
+        let (k_max, max_name, max_file) = source(
+            settings.k_max,
+            config.k_max,
+            ["--k-max", "k_max"],
+            DEFAULT_K_MAX,
+        );
+        check_wavenumbers(&[k_min], min_name).map_err(|e| in_file(e, min_file))?;
+        check_wavenumbers(&[k_max], max_name).map_err(|e| in_file(e, max_file))?;
+        let points_name = if settings.points.is_some() {
+            "--points"
         } else {
-            (grid, "k", false)
-        }
+            "points"
+        };
+        // log_grid's own errors (k_max below k_min, too few points) with the names of the flags or keys.
+        return log_grid(k_min, k_max, points).map_err(|e| match e {
+            Error::OutOfRange { name, value, range } => {
+                let (name, from_file) = match name.as_str() {
+                    "k_min" => (min_name, min_file),
+                    "k_max" => (max_name, max_file),
+                    _ => (
+                        points_name,
+                        settings.points.is_none() && config.points.is_some(),
+                    ),
+                };
+                in_file(Error::out_of_range(name, value, range), from_file)
+            }
+            other => other,
+        });
     };
     let in_file = |e: Error| match (&config.source, from_file) {
         (Some(path), true) => crate::config::in_file(e, path),
@@ -159,7 +194,17 @@ pub fn wavenumbers(settings: &StructureSettings, config: &ConfigFile) -> crate::
     Ok(ks)
 }
 
-/// Check a list of wavenumbers: at least one, each positive, finite and at most 1e6 (1/r); errors name the list
+/// The smallest wavenumber taken (1/r). The structure factors of the driven fluid grow as `1/k^2` at small k
+/// (those of the elastic fluid tend to constants): at phi = 0.3, alpha = 0.8 they leave the range of a double below
+/// about 1e-155, and the elastic ones turn NaN below about 1e-55. The range stops far above, at 1e-9, where they are
+/// 1e12 times their values at k = 1e-3 and still finite; a box of the theory's largest side, 1e6 r, has its
+/// smallest mode at 6.3e-6.
+pub const MIN_WAVENUMBER: f64 = 1e-9;
+
+/// The largest wavenumber taken (1/r).
+pub const MAX_WAVENUMBER: f64 = 1e6;
+
+/// Check a list of wavenumbers: at least one, each finite and in `[1e-9, 1e6]` (1/r); errors name the list
 /// as `name` (`--k`, or the file's key `k`).
 ///
 /// # Errors
@@ -169,8 +214,8 @@ pub fn check_wavenumbers(ks: &[f64], name: &str) -> crate::Result<()> {
         return Err(Error::invalid(name, "no wavenumbers given"));
     }
     for &k in ks {
-        if !(k.is_finite() && k > 0.0 && k <= 1e6) {
-            return Err(Error::out_of_range(name, k, "k > 0 and k <= 1e6 (in 1/r)"));
+        if !(k.is_finite() && (MIN_WAVENUMBER..=MAX_WAVENUMBER).contains(&k)) {
+            return Err(Error::out_of_range(name, k, "1e-9 <= k <= 1e6 (in 1/r)"));
         }
     }
     Ok(())

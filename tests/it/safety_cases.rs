@@ -1025,3 +1025,81 @@ fn seeds_whose_replica_seeds_overflow_are_refused() {
     assert!(!run.exists());
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `structure --k 1e-300` (or `--k-min 1e-300`) printed inf and NaN with exit 0, and `--k-max 1e300 --points 3`
+/// blamed the middle grid value 3.16e148. Wavenumbers now start at 1e-9 (the structure factors, as 1/k^2, are
+/// still finite there), and a grid's ends are checked first, each named.
+#[test]
+fn tiny_wavenumbers_and_grid_ends_are_named_errors() {
+    let base = scratch("tiny-k");
+    let file = base.join("grid.toml");
+    std::fs::write(&file, "k_min = 1e-300\n").unwrap();
+    let f = file.to_str().unwrap();
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--k", "1e-300"],
+            "parameter `--k` = 1e-300 is out of range: expected 1e-9 <= k <= 1e6 (in 1/r)",
+        ),
+        (
+            &["--k", "0.1,1e-10"],
+            "parameter `--k` = 1e-10 is out of range",
+        ),
+        (
+            &["--k-min", "1e-300"],
+            "parameter `--k-min` = 1e-300 is out of range: expected 1e-9 <= k",
+        ),
+        (
+            &["--k-max", "1e300", "--points", "3"],
+            "parameter `--k-max` = 1e300 is out of range",
+        ),
+        (
+            &["--k-min", "1", "--k-max", "0.5"],
+            "parameter `--k-max` = 0.5 is out of range: expected k_max >= k_min",
+        ),
+        (
+            &["--config", f],
+            "parameter `k_min` = 1e-300 is out of range",
+        ),
+    ];
+    for (extra, says) in cases {
+        let mut args = vec!["structure", "--phi", "0.3"];
+        args.extend(extra);
+        let o = run_cli(&args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {e}");
+        assert!(e.contains(says), "{extra:?}: {e}");
+        assert!(!e.contains("3.16"), "{extra:?}: {e}");
+        if extra[0] == "--config" {
+            assert!(e.contains(&format!("configuration file {f}")), "{e}");
+        }
+    }
+    // The ends of the range: finite everywhere, elastic too.
+    for alpha in ["0.8", "1"] {
+        let o = run_cli(&[
+            "structure",
+            "--phi",
+            "0.3",
+            "--alpha",
+            alpha,
+            "--k-min",
+            "1e-9",
+            "--k-max",
+            "1e6",
+            "--points",
+            "5",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        let rows: Vec<&str> = out
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .collect();
+        assert_eq!(rows.len(), 5, "{out}");
+        assert!(
+            !out.contains("NaN") && !out.contains("inf"),
+            "alpha = {alpha}: {out}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}

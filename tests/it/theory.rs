@@ -644,7 +644,7 @@ mod cli {
     fn negative_wavenumber() {
         let e = stderr_of(&["structure", "--phi", "0.5", "--k", "0.1,-0.5"]);
         assert!(
-            e.contains("`--k`") && e.contains("-0.5") && e.contains("k > 0"),
+            e.contains("`--k`") && e.contains("-0.5") && e.contains("1e-9 <= k <= 1e6"),
             "{e}"
         );
     }
