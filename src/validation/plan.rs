@@ -41,6 +41,7 @@ pub struct ValidationPlan {
     /// Centre distance D_AB of the pair (r).
     pub distance: f64,
     /// Distance of the third intruder of the triples (D on the y axis, C on the x axis), centre to centre from A.
+    #[serde(deserialize_with = "exactly_two")]
     pub triple_distances: [f64; 2],
     /// Quick mode: minutes of simulation in all (split over the points by `weights`).
     pub quick_minutes: f64,
@@ -109,6 +110,16 @@ impl Default for ValidationPlan {
 
 fn is_normal(rule: &GeometryRule) -> bool {
     *rule == GeometryRule::Normal
+}
+
+/// A pair of numbers from an array of exactly two (serde's fixed-size arrays take the first two of a longer
+/// array and drop the rest without a word).
+fn exactly_two<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> std::result::Result<[f64; 2], D::Error> {
+    let values = Vec::<f64>::deserialize(deserializer)?;
+    <[f64; 2]>::try_from(values.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(values.len(), &"an array of length 2"))
 }
 
 /// A finished pair point of an earlier validation (plan key `pair_references`).
@@ -229,6 +240,13 @@ impl ValidationPlan {
                 "0 <= checkpoint_minutes <= 525600 (0: after every chunk of intervals)",
             ));
         }
+        if !(self.target_error.is_finite() && self.target_error >= 0.0) {
+            return Err(Error::out_of_range(
+                "target_error",
+                self.target_error,
+                "target_error >= 0 (finite, T_0/r; 0: no target)",
+            ));
+        }
         if self.replicas > 4096 {
             return Err(Error::out_of_range(
                 "replicas",
@@ -265,7 +283,29 @@ impl ValidationPlan {
                 ));
             }
         }
-        self.validate_geometry()
+        self.validate_geometry()?;
+        self.validate_seed()
+    }
+
+    /// The replica seeds `seed + 1000 j + i` ([`ValidationPlan::replica_seed`]) must all fit a `u64`: a seed so
+    /// large that the last of them would pass 2^64 - 1 (and wrap to a small seed) is refused, naming the key.
+    fn validate_seed(&self) -> Result<()> {
+        let points = self.pair_phis.len() + self.structure_phis.len() + 2 * self.triple_phis.len();
+        let offset = 1000 * (points.max(1) as u128 - 1) + (self.replicas.max(1) as u128 - 1);
+        if self.seed as u128 + offset > u64::MAX as u128 {
+            let most = u64::MAX as u128 - offset.min(u64::MAX as u128);
+            return Err(Error::invalid(
+                "seed",
+                format!(
+                    "seed = {}: replica i of point j runs with seed + 1000 j + i, up to seed + {offset} for {points} \
+                     points of {} replicas, which must not pass 2^64 - 1 = {}: expected seed <= {most}",
+                    self.seed,
+                    self.replicas,
+                    u64::MAX
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The geometry keys one at a time, so that an error names the key that breaks the configuration: `box_side`
@@ -568,6 +608,69 @@ distance = 5.0
         )
         .unwrap();
         bulk.validate().unwrap();
+    }
+
+    #[test]
+    fn target_error_and_triple_distances_are_checked_like_the_flags() {
+        // target_error = -1 was accepted (the flag --target-error -1 is refused).
+        for text in [
+            "target_error = -1.0",
+            "target_error = nan",
+            "target_error = inf",
+        ] {
+            let plan: ValidationPlan = toml::from_str(text).unwrap();
+            let e = plan.validate().unwrap_err().to_string();
+            assert!(
+                e.contains("`target_error`") && e.contains(">= 0"),
+                "{text}: {e}"
+            );
+        }
+        let plan: ValidationPlan = toml::from_str("target_error = 0.05").unwrap();
+        plan.validate().unwrap();
+        // Three distances were cut to the first two without a word; one was already refused.
+        for text in [
+            "triple_distances = [30.0, 70.0, 80.0]",
+            "triple_distances = [30.0]",
+        ] {
+            let e = toml::from_str::<ValidationPlan>(text)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("triple_distances") && e.contains("expected an array of length 2"),
+                "{text}: {e}"
+            );
+        }
+        let plan: ValidationPlan = toml::from_str("triple_distances = [30.0, 80.0]").unwrap();
+        assert_eq!(plan.triple_distances, [30.0, 80.0]);
+    }
+
+    #[test]
+    fn a_seed_whose_replica_seeds_overflow_is_refused_naming_the_key() {
+        // The largest replica seed, seed + 1000 (points - 1) + replicas - 1, must fit a u64 (it wrapped).
+        let default = ValidationPlan::default();
+        let offset =
+            1000 * (default.points().unwrap().len() as u64 - 1) + default.replicas as u64 - 1;
+        let at = |seed: u64| ValidationPlan {
+            seed,
+            ..ValidationPlan::default()
+        };
+        at(u64::MAX - offset).validate().unwrap();
+        assert_eq!(
+            at(u64::MAX - offset).replica_seed(default.points().unwrap().len() - 1, 1),
+            u64::MAX
+        );
+        let e = at(u64::MAX - offset + 1)
+            .validate()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`seed`")
+                && e.contains(&(u64::MAX - offset + 1).to_string())
+                && e.contains(&format!("seed <= {}", u64::MAX - offset)),
+            "{e}"
+        );
+        // The derived seeds of valid plans are unchanged.
+        assert_eq!(default.replica_seed(3, 1), 3002);
     }
 
     #[test]

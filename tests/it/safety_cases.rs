@@ -664,3 +664,442 @@ fn every_printing_command_survives_a_closed_or_full_standard_output() {
         }
     }
 }
+
+/// `force --out DIR --format csv|json` wrote no `forces.csv` (the CSV or JSON went to standard output only, and
+/// DIR was left empty); `nonadditivity` wrote its file. Now `--out` writes its file whatever the format.
+#[test]
+fn force_out_writes_its_csv_whatever_the_stdout_format() {
+    let base = scratch("force-out-format");
+    for format in ["text", "csv", "json"] {
+        let dir = base.join(format);
+        let o = run_cli(&[
+            "force",
+            "data/configs/reference.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--format",
+            format,
+        ]);
+        assert!(o.status.success(), "{format}: {}", stderr(&o));
+        let csv = std::fs::read_to_string(dir.join("forces.csv"))
+            .unwrap_or_else(|e| panic!("{format}: no forces.csv: {e}"));
+        assert!(csv.starts_with("# grancasimir"), "{format}: {csv}");
+        assert!(
+            csv.contains("intruder,x,y,radius,f_x,f_y"),
+            "{format}: {csv}"
+        );
+        let out = String::from_utf8_lossy(&o.stdout);
+        match format {
+            "csv" => assert!(out.starts_with("# grancasimir"), "{out}"),
+            "json" => {
+                let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+                assert!(v["forces"].is_array(), "{out}");
+            }
+            _ => assert!(out.contains("wrote"), "{out}"),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Replicas of one interval each printed a zero error bar (`F_x = -0.80121 +- 0.00000`, a single replica
+/// `+- n/a`): each replica's error, undefined from one interval, was summed as 0. The error now comes from the
+/// scatter of the replicas; with one interval in all it stays unavailable, and `validate --compare-geometry`
+/// refuses a run without a single error (it wrote NaN fits) and names the components it leaves out.
+#[test]
+fn replicas_of_one_interval_get_an_honest_error_and_the_geometry_fit_needs_errors() {
+    let base = scratch("one-interval-replicas");
+    let config = tiny_config(&base);
+    let short = ["--tau", "1", "--warmup", "1", "--intervals", "1"];
+    let two = base.join("two");
+    let o = md(
+        &config,
+        &two,
+        &[&short[..], &["--replicas", "2"][..]].concat(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        out.contains("F_x = ") && !out.contains("+- 0.00000") && !out.contains("+- n/a"),
+        "{out}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(two.join("summary.json")).unwrap()).unwrap();
+    let fx = &summary["results"]["forces"][0]["force_x"];
+    assert_eq!(fx["samples"], 2, "{fx}");
+    assert!(fx["standard_error"].as_f64().unwrap() > 0.0, "{fx}");
+    let one = base.join("one");
+    let o = md(&config, &one, &short);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("+- n/a"));
+    // One interval in all: no error to fit with, refused before anything is written.
+    let report = base.join("report");
+    let o = run_cli(&[
+        "validate",
+        "--compare-geometry",
+        one.to_str().unwrap(),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("standard error") && e.contains("geometry sources"),
+        "{e}"
+    );
+    assert!(!report.exists());
+    // With the two-replica run: fitted, the one-interval components left out by name.
+    let both = format!("{},{}", one.display(), two.display());
+    let o = run_cli(&[
+        "validate",
+        "--compare-geometry",
+        &both,
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains("warning: F_x on intruder") && e.contains("left out of the fits"),
+        "{e}"
+    );
+    let fits = std::fs::read_to_string(report.join("geometry-fits.csv")).unwrap();
+    assert!(!fits.contains("NaN"), "{fits}");
+    let md_report = String::from_utf8_lossy(&o.stdout);
+    assert!(md_report.contains("+- n/a") && md_report.contains("Left out of the fits"));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `field --points` inside an intruder or its exclusion zone printed `|F| = NaN` with exit 0, and so did a
+/// default table point that fell in the exclusion zone of a single intruder. A given point there is now an error
+/// naming `--points`, the point and why (before any folder is made); a default one is left out with a warning.
+#[test]
+fn field_table_points_in_an_excluded_zone_are_refused_or_left_out() {
+    let base = scratch("field-points");
+    let single = base.join("single.toml");
+    std::fs::write(
+        &single,
+        "phi = 0.24\nalpha = 0.8\nbox_side = 200.0\n[[intruder]]\nname = \"A\"\nx = 100.0\ny = 100.0\n\
+         radius = 10.0\n",
+    )
+    .unwrap();
+    let out = base.join("out");
+    for (config, point) in [
+        ("data/configs/square.toml", "70,70"),
+        ("data/configs/square.toml", "60,95"),
+        (single.to_str().unwrap(), "100,125"),
+    ] {
+        let o = run_cli(&[
+            "field",
+            config,
+            "--grid",
+            "4x4",
+            "--seeds",
+            "1",
+            "--points",
+            &format!("150,20;{point}"),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{point}: {e}");
+        let (x, y) = point.split_once(',').unwrap();
+        assert!(
+            e.contains("`--points`")
+                && e.contains(&format!("point B = ({x}, {y})"))
+                && e.contains("excluded zone of intruder"),
+            "{point}: {e}"
+        );
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("NaN"));
+        assert!(
+            !out.exists(),
+            "{point}: the folder was made before the check"
+        );
+    }
+    // A single intruder: the default point D = (103, 88) lies in its zone (centre distance 12.4 < 30).
+    let o = run_cli(&[
+        "field",
+        single.to_str().unwrap(),
+        "--grid",
+        "4x4",
+        "--seeds",
+        "1",
+    ]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains("warning: default table point D = (103.00, 88.00) left out")
+            && e.contains("excluded zone of intruder A"),
+        "{e}"
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(!stdout.contains("NaN"), "{stdout}");
+    assert!(
+        stdout.contains("  A (") && stdout.contains("  C (") && !stdout.contains("  D ("),
+        "{stdout}"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Plan keys were checked less strictly than the flags: `target_error = -1` was accepted (`--target-error -1` is
+/// refused) and `triple_distances = [30, 70, 80]` silently cut to `[30, 70]`. Both are refused naming the key
+/// and the file, before any folder is made.
+#[test]
+fn plan_target_error_and_triple_distances_are_checked_like_the_flags() {
+    let base = scratch("plan-keys");
+    let out = base.join("run");
+    for (line, says) in [
+        (
+            "target_error = -1.0",
+            "parameter `target_error` = -1 is out of range",
+        ),
+        (
+            "target_error = inf",
+            "parameter `target_error` = inf is out of range",
+        ),
+        (
+            "triple_distances = [30.0, 70.0, 80.0]",
+            "expected an array of length 2",
+        ),
+    ] {
+        let plan = base.join("plan.toml");
+        std::fs::write(&plan, format!("{line}\nquick_minutes = 0.02\n")).unwrap();
+        let o = run_cli(&[
+            "validate",
+            "--plan",
+            plan.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{line}: {e}");
+        assert!(
+            e.contains(says) && e.contains(&format!("configuration file {}", plan.display())),
+            "{line}: {e}"
+        );
+        if line.starts_with("triple") {
+            assert!(e.contains("triple_distances"), "{e}");
+        } else {
+            assert!(e.contains("target_error >= 0"), "{e}");
+        }
+        assert!(!out.exists());
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Counts without an upper limit ran for hours: `nonadditivity --points 100000000`, `field --ring-count
+/// 100000000`, `field --seeds 100000` (refused only with grid starts), `bench md --repeat 1000000`; `--repeat 0`
+/// ran once. Each is refused at once, naming the flag, its value and the range, before any folder is made.
+#[test]
+fn huge_counts_are_refused_up_front_naming_the_flag_and_range() {
+    let base = scratch("huge-counts");
+    let out = base.join("out");
+    let o_ = out.to_str().unwrap();
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &[
+                "nonadditivity",
+                "data/configs/triple-x.toml",
+                "--target",
+                "A",
+                "--sweep-x",
+                "C",
+                "--from",
+                "10",
+                "--to",
+                "40",
+                "--points",
+                "100000000",
+                "--out",
+                o_,
+            ],
+            "parameter `--points` = 100000000 is out of range: expected 2 <= points <= 100000",
+        ),
+        (
+            &[
+                "field",
+                "--trajectories",
+                "ring",
+                "--ring-count",
+                "100000000",
+                "--out",
+                o_,
+            ],
+            "parameter `--ring-count` = 100000000 is out of range: expected 1 <= ring-count <= 10000",
+        ),
+        (
+            &["field", "--seeds", "100000", "--out", o_],
+            "parameter `--seeds` = 100000 is out of range: expected 1 <= seeds <= 100",
+        ),
+        (
+            &["field", "--trajectories", "ring", "--seeds", "100000"],
+            "parameter `--seeds` = 100000 is out of range",
+        ),
+        (
+            &["field", "--trajectories", "ring", "--ring-count", "0"],
+            "parameter `--ring-count` = 0 is out of range",
+        ),
+        (
+            &["bench", "md", "--quick", "--repeat", "1000000"],
+            "parameter `--repeat` = 1000000 is out of range: expected 1 <= repeat <= 1000",
+        ),
+        (
+            &["bench", "md", "--quick", "--repeat", "0"],
+            "parameter `--repeat` = 0 is out of range: expected 1 <= repeat <= 1000",
+        ),
+    ];
+    for (args, says) in cases {
+        let started = Instant::now();
+        let o = run_cli(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(says), "{args:?}: {e}");
+        assert!(o.stdout.is_empty(), "{args:?}: work began");
+        assert!(started.elapsed() < Duration::from_secs(10), "{args:?}");
+        assert!(!out.exists(), "{args:?}");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `--seed 18446744073709551615 --replicas 2` wrapped replica 1 to seed 0 (a panic in a debug build): the
+/// derived seeds `seed + k` (md) and `seed + 1000 j + i` (validate) must fit a u64, and a seed for which they do
+/// not is refused naming `--seed` and the largest allowed. The seeds of valid runs are unchanged.
+#[test]
+fn seeds_whose_replica_seeds_overflow_are_refused() {
+    let base = scratch("seed-overflow");
+    let config = tiny_config(&base);
+    let out = base.join("md");
+    let o = md(
+        &config,
+        &out,
+        &["--seed", "18446744073709551615", "--replicas", "2"],
+    );
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("invalid parameter `--seed`: seed = 18446744073709551615")
+            && e.contains("expected seed <= 18446744073709551614"),
+        "{e}"
+    );
+    assert!(!out.exists());
+    // The largest seed allowed runs, its replicas with seeds seed and seed + 1.
+    let o = md(
+        &config,
+        &out,
+        &[
+            "--seed",
+            "18446744073709551614",
+            "--replicas",
+            "2",
+            "--intervals",
+            "2",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["results"]["seeds"],
+        serde_json::json!([18446744073709551614u64, 18446744073709551615u64])
+    );
+    // validate: replica i of point j has seed + 1000 j + i.
+    let plan = one_point_plan(&base);
+    let run = base.join("validate");
+    let o = run_cli(&[
+        "validate",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--seed",
+        "18446744073709551615",
+        "--replicas",
+        "2",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("invalid parameter `--seed`: seed = 18446744073709551615")
+            && e.contains("expected seed <= 18446744073709551614"),
+        "{e}"
+    );
+    assert!(!run.exists());
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `structure --k 1e-300` (or `--k-min 1e-300`) printed inf and NaN with exit 0, and `--k-max 1e300 --points 3`
+/// blamed the middle grid value 3.16e148. Wavenumbers now start at 1e-9 (the structure factors, as 1/k^2, are
+/// still finite there), and a grid's ends are checked first, each named.
+#[test]
+fn tiny_wavenumbers_and_grid_ends_are_named_errors() {
+    let base = scratch("tiny-k");
+    let file = base.join("grid.toml");
+    std::fs::write(&file, "k_min = 1e-300\n").unwrap();
+    let f = file.to_str().unwrap();
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--k", "1e-300"],
+            "parameter `--k` = 1e-300 is out of range: expected 1e-9 <= k <= 1e6 (in 1/r)",
+        ),
+        (
+            &["--k", "0.1,1e-10"],
+            "parameter `--k` = 1e-10 is out of range",
+        ),
+        (
+            &["--k-min", "1e-300"],
+            "parameter `--k-min` = 1e-300 is out of range: expected 1e-9 <= k",
+        ),
+        (
+            &["--k-max", "1e300", "--points", "3"],
+            "parameter `--k-max` = 1e300 is out of range",
+        ),
+        (
+            &["--k-min", "1", "--k-max", "0.5"],
+            "parameter `--k-max` = 0.5 is out of range: expected k_max >= k_min",
+        ),
+        (
+            &["--config", f],
+            "parameter `k_min` = 1e-300 is out of range",
+        ),
+    ];
+    for (extra, says) in cases {
+        let mut args = vec!["structure", "--phi", "0.3"];
+        args.extend(extra);
+        let o = run_cli(&args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {e}");
+        assert!(e.contains(says), "{extra:?}: {e}");
+        assert!(!e.contains("3.16"), "{extra:?}: {e}");
+        if extra[0] == "--config" {
+            assert!(e.contains(&format!("configuration file {f}")), "{e}");
+        }
+    }
+    // The ends of the range: finite everywhere, elastic too.
+    for alpha in ["0.8", "1"] {
+        let o = run_cli(&[
+            "structure",
+            "--phi",
+            "0.3",
+            "--alpha",
+            alpha,
+            "--k-min",
+            "1e-9",
+            "--k-max",
+            "1e6",
+            "--points",
+            "5",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        let rows: Vec<&str> = out
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .collect();
+        assert_eq!(rows.len(), 5, "{out}");
+        assert!(
+            !out.contains("NaN") && !out.contains("inf"),
+            "alpha = {alpha}: {out}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
