@@ -247,11 +247,14 @@ impl ValidationPlan {
                 "target_error >= 0 (finite, T_0/r; 0: no target)",
             ));
         }
-        if self.replicas > 4096 {
+        // Replica i of point j runs with seed + 1000 j + i: more than 1000 replicas would share seeds (and so
+        // trajectories) with the next point.
+        if self.replicas > 1000 {
             return Err(Error::out_of_range(
                 "replicas",
                 self.replicas as f64,
-                "1 <= replicas <= 4096",
+                "1 <= replicas <= 1000 (replica i of point j runs with seed + 1000 j + i, so more would repeat the \
+                 next point's seeds)",
             ));
         }
         // The MD settings of every point, checked once here (`tau`, `max_mode`, `kick_rate`; errors name the key).
@@ -608,6 +611,20 @@ distance = 5.0
         )
         .unwrap();
         bulk.validate().unwrap();
+    }
+
+    #[test]
+    fn more_replicas_than_the_seed_stride_are_refused() {
+        // Replica i of point j runs with seed + 1000 j + i: replica 1000 of point 0 was replica 0 of point 1.
+        let plan: ValidationPlan = toml::from_str("replicas = 1001").unwrap();
+        let e = plan.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("`replicas` = 1001") && e.contains("<= 1000"),
+            "{e}"
+        );
+        let plan: ValidationPlan = toml::from_str("replicas = 1000").unwrap();
+        plan.validate().unwrap();
+        assert_ne!(plan.replica_seed(0, 999), plan.replica_seed(1, 0));
     }
 
     #[test]
