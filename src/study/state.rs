@@ -97,7 +97,51 @@ pub fn homogeneous_state(phi: Option<f64>, fluid: &FluidSettings) -> anyhow::Res
     let config = fluid.load_config()?;
     let point = fluid.state_point(phi, &config)?;
     let options = fluid.model_options(&config);
-    DrivenFluid::new(&point, &options).context("building the driven fluid")
+    let fluid = DrivenFluid::new(&point, &options).context("building the driven fluid")?;
+    check_finite_table(&fluid)?;
+    Ok(fluid)
+}
+
+/// Extreme units (a radius or temperature far from 1) can take a quantity of the table past double precision:
+/// an error naming the units and the first such quantity, rather than a table with inf in it. The transverse
+/// length of an undriven (elastic) fluid is infinite by definition and passes.
+fn check_finite_table(fluid: &DrivenFluid) -> anyhow::Result<()> {
+    fn first_null(value: &serde_json::Value, path: &str) -> Option<String> {
+        match value {
+            serde_json::Value::Null => Some(path.to_string()),
+            serde_json::Value::Object(map) => map.iter().find_map(|(k, v)| {
+                let key = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                first_null(v, &key)
+            }),
+            _ => None,
+        }
+    }
+    // Non-finite numbers serialise as null.
+    let mut table = serde_json::to_value(fluid.table())?;
+    let p = fluid.state_point();
+    if p.restitution() == 1.0 {
+        if let Some(map) = table.as_object_mut() {
+            map.remove("transverse_correlation_length");
+        }
+    }
+    match first_null(&table, "") {
+        None => Ok(()),
+        Some(quantity) => Err(crate::Error::invalid(
+            "radius / xi / temperature",
+            format!(
+                "`{quantity}` of the state table leaves double precision in these units (radius {}, T_0 = {}, \
+                 phi = {}): give lengths and the temperature in units nearer 1",
+                crate::error::show_value(p.disk_radius()),
+                crate::error::show_value(fluid.temperature()),
+                p.packing_fraction()
+            ),
+        )
+        .into()),
+    }
 }
 
 /// The state table as text: one `quantity  symbol  value  unit` line each (docs/theory.md section 7.2).

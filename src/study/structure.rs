@@ -64,6 +64,14 @@ pub struct StructureRow {
 }
 
 impl StructureRow {
+    /// Whether every value of the row is a finite number.
+    pub fn is_finite(&self) -> bool {
+        let f = &self.factors;
+        [f.s_nn, f.s_nt, f.s_tt, f.s_par, f.s_perp, self.g, self.g_ex]
+            .iter()
+            .all(|v| v.is_finite())
+    }
+
     /// The row of `fluid` at wavenumber `k`.
     pub fn of(fluid: &DrivenFluid, k: f64) -> Self {
         let g = fluid.integrand(k);
@@ -238,10 +246,28 @@ pub fn compute(settings: &StructureSettings) -> anyhow::Result<StructureOutput> 
     for phi in phis {
         let point = settings.fluid.state_point(phi, &config)?;
         let fluid = DrivenFluid::new(&point, &options)?;
-        let rows = wavenumbers
+        let rows: Vec<StructureRow> = wavenumbers
             .iter()
             .map(|&k| StructureRow::of(&fluid, k))
             .collect();
+        // Extreme units (a radius or temperature far from 1) can take a value past double precision: an error
+        // naming the units rather than a table with inf or NaN in it.
+        if let Some(r) = rows.iter().find(|r| !r.is_finite()) {
+            let p = fluid.state_point();
+            return Err(crate::Error::invalid(
+                "radius / xi / temperature",
+                format!(
+                    "at k = {} the structure factors leave double precision in these units (radius {}, T_0 = {}, \
+                     phi = {}): give lengths and the temperature in units nearer 1 (the results scale: s_nn as \
+                     1/r^2, s_nt and g as T, s_tt as T^2 r^2)",
+                    crate::error::show_value(r.factors.k),
+                    crate::error::show_value(p.disk_radius()),
+                    crate::error::show_value(fluid.temperature()),
+                    p.packing_fraction()
+                ),
+            )
+            .into());
+        }
         tables.push(StructureTable { fluid, rows });
     }
     Ok(StructureOutput {

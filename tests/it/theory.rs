@@ -921,3 +921,60 @@ fn transport_switch_through_the_binary() {
         "{message}"
     );
 }
+
+/// Units far from 1 that take a quantity past double precision are an error naming the units, never a table
+/// or CSV with inf or NaN (a radius of 1e-50 at T_0 = 1e50 printed `S2 inf`; xi = 1e50 printed `inf` in s_tt).
+#[test]
+fn units_past_double_precision_are_named_errors_not_inf() {
+    for args in [
+        &[
+            "state",
+            "--phi",
+            "0.3",
+            "--temperature",
+            "1e50",
+            "--radius",
+            "1e-50",
+        ][..],
+        &[
+            "structure",
+            "--phi",
+            "0.3",
+            "--alpha",
+            "0.8",
+            "--xi",
+            "1e50",
+            "--points",
+            "3",
+        ][..],
+        &[
+            "structure",
+            "--phi",
+            "0.01",
+            "--alpha",
+            "0.1",
+            "--radius",
+            "1e15",
+            "--xi",
+            "1e15",
+            "--k",
+            "1e6",
+        ][..],
+    ] {
+        let o = crate::common::run_cli(args);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(
+            e.contains("double precision") && e.contains("radius / xi / temperature"),
+            "{args:?}: {e}"
+        );
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            !out.contains("inf") && !out.contains("NaN"),
+            "{args:?}: {out}"
+        );
+    }
+    // The elastic fluid's infinite transverse length is not an overflow.
+    let o = crate::common::run_cli(&["state", "--phi", "0.3", "--alpha", "1"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
