@@ -502,6 +502,132 @@ pub fn prepare_shared_dir(
     }
 }
 
+/// A kind of file the project writes, recognised by its first bytes (a file named by a flag, such as the
+/// trajectory of `md --trajectory FILE`, carries no marker beside it).
+#[derive(Debug, Clone, Copy)]
+pub struct FileKind {
+    /// Whether the first bytes of a file (up to [`FileKind::HEAD`] of them) are those of such a file.
+    pub starts: fn(&[u8]) -> bool,
+    /// How such a file starts, for the messages (`it does not start ...`).
+    pub start: &'static str,
+}
+
+impl FileKind {
+    /// How many bytes of a file [`FileKind::starts`] sees.
+    pub const HEAD: usize = 4096;
+
+    /// Whether the file at `path` is of this kind (a file that cannot be read is not).
+    pub fn holds(&self, path: &Path) -> bool {
+        let Ok(file) = std::fs::File::open(path) else {
+            return false;
+        };
+        let mut head = Vec::with_capacity(Self::HEAD);
+        std::io::Read::read_to_end(&mut std::io::Read::take(file, Self::HEAD as u64), &mut head)
+            .is_ok()
+            && (self.starts)(&head)
+    }
+}
+
+/// What may become of a file already at the path of an output file named by a flag.
+#[derive(Debug, Clone, Copy)]
+pub enum Existing {
+    /// It is replaced only with `--force` (`force`), and then, with `own`, only if it is a file of that kind.
+    Replace {
+        /// `--force` was given.
+        force: bool,
+        /// The kind of file that may be replaced (`None`: any file).
+        own: Option<FileKind>,
+    },
+    /// The command appends to it (a resumed run), only if it is empty or a file of this kind.
+    Append(FileKind),
+}
+
+/// Whether `a` and `b` name the same folder: the same file where both exist, else the same path once `.`
+/// components are dropped.
+pub fn same_folder(a: &Path, b: &Path) -> bool {
+    let lexical = |p: &Path| {
+        p.components()
+            .filter(|c| !matches!(c, std::path::Component::CurDir))
+            .collect::<PathBuf>()
+    };
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => lexical(a) == lexical(b),
+    }
+}
+
+/// Check, before any work, the file `path` that flag `flag` names for the command to write (a figure, a
+/// trajectory): its folder exists and is a folder, or is `made` (a folder the command makes before it writes the
+/// file, its `--out`); it is not a folder; and a file already there is left alone unless `existing` allows it.
+/// Returns whether a file is there.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `flag` and `path`: a folder, a missing folder or one that is a file, a
+/// file that may not be replaced or appended to; [`Error::Io`] for a path that cannot be inspected.
+pub fn check_output_file(
+    flag: &str,
+    path: &Path,
+    made: Option<&Path>,
+    existing: Existing,
+) -> Result<bool> {
+    let refuse = |reason: String| {
+        Err(Error::invalid(
+            flag,
+            format!("{}: {reason}", path.display()),
+        ))
+    };
+    let parent = parent_of(path);
+    match std::fs::metadata(parent) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => return refuse(format!("{} is not a folder", parent.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotADirectory => {
+            return refuse(format!(
+                "{} is not a folder (a part of its path is a file)",
+                parent.display()
+            ))
+        }
+        // The folder the command makes first (its --out): nothing is in it yet.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if made.is_some_and(|m| same_folder(parent, m)) {
+                return Ok(false);
+            }
+            return refuse(format!(
+                "its folder {} does not exist; create it first",
+                parent.display()
+            ));
+        }
+        Err(e) => return Err(Error::io(parent, e)),
+    }
+    if crate::io::fs::metadata(path)?.is_some_and(|m| m.is_dir()) {
+        return refuse("it is a folder; expected the name of a file".into());
+    }
+    if crate::io::fs::symlink_metadata(path)?.is_none() {
+        return Ok(false);
+    }
+    let foreign = |kind: &FileKind, then: &str| {
+        refuse(format!(
+            "the file exists and was not written by grancasimir (it does not start {}); {then}: move it away \
+             yourself or choose another file",
+            kind.start
+        ))
+    };
+    match existing {
+        Existing::Replace { force: false, .. } => {
+            refuse("the file exists; pass --force to replace it".into())
+        }
+        Existing::Replace {
+            force: true,
+            own: Some(kind),
+        } if !kind.holds(path) => foreign(&kind, "--force only replaces grancasimir's own files"),
+        Existing::Append(kind)
+            if crate::io::fs::metadata(path)?.is_none_or(|m| m.len() > 0) && !kind.holds(path) =>
+        {
+            foreign(&kind, "grancasimir appends only to its own files")
+        }
+        _ => Ok(true),
+    }
+}
+
 /// Write `text` to `path` atomically (a result file: CSV, JSON, Markdown).
 ///
 /// # Errors
@@ -560,6 +686,121 @@ mod tests {
             std::fs::read_to_string(users.join("thesis.tex")).unwrap(),
             "mine"
         );
+        std::fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn output_files_named_by_a_flag_are_checked_and_a_users_file_is_never_replaced() {
+        let base = scratch("output-file");
+        let kind = crate::io::xyz::TRAJECTORY;
+        let replace = |force| Existing::Replace {
+            force,
+            own: Some(kind),
+        };
+        let message = |r: Result<bool>| r.unwrap_err().to_string();
+        // Missing: fine where its folder exists or is the folder the command makes; else refused by name.
+        let new = base.join("t.xyz");
+        assert!(!check_output_file("--trajectory", &new, None, replace(false)).unwrap());
+        let out = base.join("out");
+        assert!(
+            !check_output_file("--plot", &out.join("f.png"), Some(&out), replace(false)).unwrap()
+        );
+        assert!(!out.exists());
+        let e = message(check_output_file(
+            "--plot",
+            &base.join("no/f.png"),
+            None,
+            replace(true),
+        ));
+        assert!(
+            e.contains("`--plot`") && e.contains("no/f.png") && e.contains("does not exist"),
+            "{e}"
+        );
+        let e = message(check_output_file(
+            "--plot",
+            &out.join("sub/f.png"),
+            Some(&out),
+            replace(true),
+        ));
+        assert!(e.contains("does not exist"), "{e}");
+        // A folder, a folder that is a file.
+        let e = message(check_output_file(
+            "--trajectory",
+            &base,
+            None,
+            replace(true),
+        ));
+        assert!(e.contains("is a folder"), "{e}");
+        let users = base.join("precious.txt");
+        std::fs::write(&users, "mine").unwrap();
+        for path in [users.join("t.xyz"), users.join("a/t.xyz")] {
+            let e = message(check_output_file(
+                "--trajectory",
+                &path,
+                None,
+                replace(true),
+            ));
+            assert!(e.contains("is not a folder"), "{e}");
+        }
+        // A user's file: refused without --force, and with it unless it is of the kind; any file with `own: None`.
+        let e = message(check_output_file(
+            "--trajectory",
+            &users,
+            None,
+            replace(false),
+        ));
+        assert!(e.contains("pass --force"), "{e}");
+        let e = message(check_output_file(
+            "--trajectory",
+            &users,
+            None,
+            replace(true),
+        ));
+        assert!(
+            e.contains("not written by grancasimir") && e.contains("Lattice="),
+            "{e}"
+        );
+        let e = message(check_output_file(
+            "--trajectory",
+            &users,
+            None,
+            Existing::Append(kind),
+        ));
+        assert!(e.contains("appends only to its own files"), "{e}");
+        let any = Existing::Replace {
+            force: true,
+            own: None,
+        };
+        assert!(check_output_file("--plot", &users, None, any).unwrap());
+        assert_eq!(std::fs::read_to_string(&users).unwrap(), "mine");
+        // One of the project's own: replaced with --force, appended to; an empty file is appended to.
+        let own = base.join("own.xyz");
+        let mut text = Vec::new();
+        crate::io::xyz::write_frame(
+            &mut text,
+            &crate::io::xyz::Frame {
+                box_side: 40.0,
+                time: 0.0,
+                interval: 0,
+                intruders: &[],
+                disks: &[([1.0, 2.0], [0.0, 0.0])],
+                disk_radius: 1.0,
+            },
+        )
+        .unwrap();
+        std::fs::write(&own, &text).unwrap();
+        assert!(check_output_file("--trajectory", &own, None, replace(true)).unwrap());
+        assert!(check_output_file("--trajectory", &own, None, Existing::Append(kind)).unwrap());
+        let empty = base.join("empty.xyz");
+        std::fs::write(&empty, "").unwrap();
+        assert!(check_output_file("--trajectory", &empty, None, Existing::Append(kind)).unwrap());
+        let e = message(check_output_file(
+            "--trajectory",
+            &empty,
+            None,
+            replace(true),
+        ));
+        assert!(e.contains("not written by grancasimir"), "{e}");
         std::fs::remove_dir_all(&base).unwrap();
     }
 

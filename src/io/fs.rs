@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
-/// The open file that [`open`], [`open_append`] and [`create`] return.
+/// The open file that [`open`], [`open_append`], [`create`] and [`create_new`] return.
 pub use std::fs::File;
 
 /// The whole file as text.
@@ -153,6 +153,14 @@ pub fn open_append(path: &Path) -> Result<std::fs::File> {
 /// The file cannot be created.
 pub fn create(path: &Path) -> Result<std::fs::File> {
     std::fs::File::create(path).map_err(|e| Error::io(path, e))
+}
+
+/// Create a new file for writing in pieces; a file already there is an error (and is left as it is).
+///
+/// # Errors
+/// The file exists or cannot be created.
+pub fn create_new(path: &Path) -> Result<std::fs::File> {
+    std::fs::File::create_new(path).map_err(|e| Error::io(path, e))
 }
 
 #[cfg(test)]

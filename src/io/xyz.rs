@@ -29,6 +29,38 @@ pub struct Frame<'a> {
 /// The `Properties` declaration of every frame.
 pub const PROPERTIES: &str = "species:S:1:pos:R:3:velo:R:3:radius:R:1";
 
+/// Whether `head`, the first bytes of a file, starts as the trajectories of [`write_frame`] do: a line with
+/// the particle count, then the comment line `Lattice="L 0 0 0 L 0 0 0 1" Properties=... pbc="T T F" Time=...`.
+pub fn starts_like_a_trajectory(head: &[u8]) -> bool {
+    let text = String::from_utf8_lossy(head);
+    let mut lines = text.split('\n');
+    let (Some(count), Some(comment)) = (lines.next(), lines.next()) else {
+        return false;
+    };
+    let Some(rest) = comment.strip_prefix("Lattice=\"") else {
+        return false;
+    };
+    let Some((lattice, after)) = rest.split_once("\" ") else {
+        return false;
+    };
+    let cells: Vec<&str> = lattice.split(' ').collect();
+    !count.is_empty()
+        && count.bytes().all(|b| b.is_ascii_digit())
+        && cells.len() == 9
+        && cells[0] == cells[4]
+        && cells[1..4].iter().chain(&cells[5..8]).all(|c| *c == "0")
+        && cells[8] == "1"
+        && after.starts_with(&format!("Properties={PROPERTIES} pbc=\"T T F\" Time="))
+}
+
+/// The trajectories of [`write_frame`], as the output-file checks recognise them
+/// ([`crate::io::folder::check_output_file`]).
+pub const TRAJECTORY: crate::io::folder::FileKind = crate::io::folder::FileKind {
+    starts: starts_like_a_trajectory,
+    start: "as grancasimir's extended-XYZ trajectories do: a particle count, then `Lattice=\"L 0 0 0 L 0 0 0 1\" \
+            Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 pbc=\"T T F\" Time=...`",
+};
+
 /// Write `frame` to `out`.
 ///
 /// # Errors
@@ -80,5 +112,25 @@ mod tests {
         assert!(lines[1].ends_with("Time=1.5 Interval=3"));
         assert_eq!(lines[2], "intruder 10 20 0 0 0 0 4");
         assert_eq!(lines[3], "disk 1 2 0 0.5 -0.25 0 1");
+        assert!(starts_like_a_trajectory(text.as_bytes()));
+        // Its first two lines are enough (the output-file checks read the first bytes only).
+        assert!(starts_like_a_trajectory(
+            &text.as_bytes()[..text.find("intruder").unwrap()]
+        ));
+    }
+
+    #[test]
+    fn only_the_files_of_write_frame_start_like_a_trajectory() {
+        for other in [
+            "",
+            "my precious notes\n",
+            "{\n  \"version\": \"0.1.0\"\n}\n",
+            "# grancasimir 0.1.0 md, seed 1\n",
+            "2\nLattice=\"40 0 0 0 40 0 0 0 1\" Properties=species:S:1:pos:R:3 pbc=\"T T F\"\n",
+            "2\nLattice=\"40 0 0 0 30 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 pbc=\"T T F\" Time=0\n",
+            "x2\nLattice=\"40 0 0 0 40 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 pbc=\"T T F\" Time=0\n",
+        ] {
+            assert!(!starts_like_a_trajectory(other.as_bytes()), "{other}");
+        }
     }
 }
