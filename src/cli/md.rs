@@ -46,7 +46,8 @@ pub struct Args {
     #[arg(long, default_value = "md-output")]
     pub out: PathBuf,
     /// Replace an existing output folder, if it is a grancasimir run folder not in use (never anything else); the
-    /// old results stay until the new run completes.
+    /// old results stay until the new run completes. With --trajectory: also replace an existing FILE, if it is a
+    /// trajectory grancasimir wrote.
     #[arg(long)]
     pub force: bool,
     /// Minutes between checkpoints (default: the configuration's `checkpoint_minutes`, 5); the first is written
@@ -62,7 +63,9 @@ pub struct Args {
     pub replicas: Option<usize>,
     /// Write trajectory frames of replica 0 to FILE in extended XYZ (intruders and disks, positions,
     /// velocities, radii, the box; OVITO and ASE read it), one frame at the end of every --every intervals; with
-    /// --resume the frames are appended. docs/md-engine.md, "Trajectories".
+    /// --resume the frames are appended. FILE's folder must exist (or be the run folder); an existing FILE is
+    /// replaced only with --force and only if it is a trajectory grancasimir wrote. docs/md-engine.md,
+    /// "Trajectories".
     #[arg(long, value_name = "FILE")]
     pub trajectory: Option<PathBuf>,
     /// Run only shard K of N of the replicas (those k with k mod N = K - 1, seeds as in a whole run) into

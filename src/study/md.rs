@@ -65,6 +65,12 @@ pub struct MdOverrides {
 }
 
 /// Where the trajectory frames of replica 0 go and how often.
+///
+/// [`run`] checks the file before it makes or opens the run folder: its folder must exist (or be the run folder);
+/// an existing file is replaced only with `force` and only if it is a trajectory grancasimir wrote
+/// ([`crate::io::xyz::TRAJECTORY`]); a resumed run appends only to such a file (or an empty one). A file named in
+/// the run folder (`--out DIR --trajectory DIR/run.xyz`) goes into the folder the run writes, so that it replaces
+/// the old folder with it.
 #[derive(Debug, Clone)]
 pub struct TrajectorySpec {
     /// The extended-XYZ file.
@@ -73,6 +79,145 @@ pub struct TrajectorySpec {
     pub every: usize,
     /// Append to the file (a resumed run) instead of replacing it.
     pub append: bool,
+}
+
+/// How the checked trajectory file is opened.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum TrajectoryOpen {
+    /// A new file (there was none at the check; one that appears since is not overwritten).
+    New,
+    /// Replace a trajectory grancasimir wrote (`--force`).
+    Replace,
+    /// Append (a resumed run).
+    Append,
+}
+
+/// The trajectory of a run, checked: the file, how often and how it is opened.
+#[derive(Debug, Clone)]
+struct Trajectory {
+    path: PathBuf,
+    every: usize,
+    open: TrajectoryOpen,
+}
+
+/// The files and folders a run folder holds (a trajectory named in the run folder may not take their names).
+const RUN_FOLDER_NAMES: [&str; 9] = [
+    "run.json",
+    "summary.json",
+    "structure.csv",
+    "intervals.csv",
+    "checkpoint.json",
+    "force-distribution.png",
+    "shards",
+    crate::io::folder::MARKER,
+    crate::io::folder::LOCK,
+];
+
+/// Where a checked trajectory goes: a file of its own, or the file of this name in the folder the new run writes.
+enum TrajectoryPlace {
+    File(Trajectory),
+    InRunFolder(std::ffi::OsString, usize),
+}
+
+/// Check the trajectory file of `spec` for a run that starts as `start` (`shard`: the number of the shard a new
+/// run runs), before any folder is made or opened.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] naming `--trajectory` and the path.
+fn check_trajectory(
+    spec: &TrajectorySpec,
+    start: &MdStart,
+    shard: Option<usize>,
+) -> crate::Result<TrajectoryPlace> {
+    use crate::io::folder::{check_output_file, same_folder, Existing};
+    const FLAG: &str = "--trajectory";
+    let refuse =
+        |reason: &str| crate::Error::invalid(FLAG, format!("{}: {reason}", spec.path.display()));
+    // The run folder (and the folder a resumed replacement is to replace); `made`: the root of a sharded run.
+    let (folders, made, force) = match start {
+        MdStart::New { out, force, .. } => match shard {
+            Some(index) => (
+                vec![out.join("shards").join(index.to_string())],
+                Some(out.as_path()),
+                *force,
+            ),
+            None => (vec![out.clone()], None, *force),
+        },
+        MdStart::Resume(dir) => {
+            let mut folders = vec![dir.clone()];
+            if let Some(name) = crate::io::folder::read_marker(dir)
+                .ok()
+                .flatten()
+                .and_then(|m| m.replaces)
+            {
+                folders.push(crate::io::atomic::parent_of(dir).join(name));
+            }
+            (folders, None, false)
+        }
+    };
+    if folders
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(made)
+        .any(|f| same_folder(&spec.path, f))
+    {
+        return Err(refuse(
+            "it is the run folder; expected a file beside it or in it",
+        ));
+    }
+    let parent = crate::io::atomic::parent_of(&spec.path);
+    let in_run_folder = folders.iter().any(|f| same_folder(parent, f));
+    if in_run_folder || made.is_some_and(|m| same_folder(parent, m)) {
+        let name = spec
+            .path
+            .file_name()
+            .ok_or_else(|| refuse("it names no file"))?;
+        let text = name.to_string_lossy();
+        if RUN_FOLDER_NAMES.contains(&text.as_ref()) || text.starts_with("replica-") {
+            return Err(refuse(
+                "it names a file of the run folder itself; choose another name",
+            ));
+        }
+    }
+    if in_run_folder {
+        let name = spec.path.file_name().unwrap_or_default();
+        return Ok(match start {
+            MdStart::New { .. } => TrajectoryPlace::InRunFolder(name.to_owned(), spec.every),
+            MdStart::Resume(dir) => {
+                let path = dir.join(name);
+                check_output_file(
+                    FLAG,
+                    &path,
+                    None,
+                    Existing::Append(crate::io::xyz::TRAJECTORY),
+                )?;
+                TrajectoryPlace::File(Trajectory {
+                    path,
+                    every: spec.every,
+                    open: TrajectoryOpen::Append,
+                })
+            }
+        });
+    }
+    let existing = if spec.append {
+        Existing::Append(crate::io::xyz::TRAJECTORY)
+    } else {
+        Existing::Replace {
+            force,
+            own: Some(crate::io::xyz::TRAJECTORY),
+        }
+    };
+    let exists = check_output_file(FLAG, &spec.path, made, existing)?;
+    let open = match (spec.append, exists) {
+        (true, _) => TrajectoryOpen::Append,
+        (false, true) => TrajectoryOpen::Replace,
+        (false, false) => TrajectoryOpen::New,
+    };
+    Ok(TrajectoryPlace::File(Trajectory {
+        path: spec.path.clone(),
+        every: spec.every,
+        open,
+    }))
 }
 
 /// How a run starts.
@@ -127,11 +272,11 @@ struct TrajectoryWriter {
 }
 
 impl TrajectoryWriter {
-    fn open(spec: &TrajectorySpec, geometry: &Configuration) -> crate::Result<Self> {
-        let file = if spec.append {
-            crate::io::fs::open_append(&spec.path)?
-        } else {
-            crate::io::fs::create(&spec.path)?
+    fn open(spec: &Trajectory, geometry: &Configuration) -> crate::Result<Self> {
+        let file = match spec.open {
+            TrajectoryOpen::Append => crate::io::fs::open_append(&spec.path)?,
+            TrajectoryOpen::Replace => crate::io::fs::create(&spec.path)?,
+            TrajectoryOpen::New => crate::io::fs::create_new(&spec.path)?,
         };
         Ok(TrajectoryWriter {
             path: spec.path.clone(),
@@ -196,9 +341,12 @@ struct Prepared {
     sims: Vec<(usize, Option<Simulation>)>,
     point: StatePoint,
     geometry: Configuration,
+    /// The trajectory file, checked.
+    trajectory: Option<Trajectory>,
 }
 
-/// Check everything (ranges, geometry, placement, budget) and then make or reopen the run folder.
+/// Check everything (ranges, geometry, placement, budget, the trajectory file) and then make or reopen the run
+/// folder.
 fn prepare(run: &MdRun) -> anyhow::Result<Prepared> {
     let (mut description, run_file) = match &run.start {
         MdStart::Resume(dir) => {
@@ -236,6 +384,14 @@ fn prepare(run: &MdRun) -> anyhow::Result<Prepared> {
         )
         .into());
     }
+    let trajectory = match &run.trajectory {
+        Some(spec) => Some(check_trajectory(
+            spec,
+            &run.start,
+            description.shard.as_ref().map(|s| s.index),
+        )?),
+        None => None,
+    };
     let own = description.own_replicas();
     let digest = description_digest(&description);
     let (guard, sims) = match &run.start {
@@ -262,12 +418,21 @@ fn prepare(run: &MdRun) -> anyhow::Result<Prepared> {
             (guard, vec![None; own.len()])
         }
     };
+    let trajectory = trajectory.map(|place| match place {
+        TrajectoryPlace::File(t) => t,
+        TrajectoryPlace::InRunFolder(name, every) => Trajectory {
+            path: guard.dir().join(name),
+            every,
+            open: TrajectoryOpen::New,
+        },
+    });
     Ok(Prepared {
         description,
         guard,
         sims: own.into_iter().zip(sims).collect(),
         point,
         geometry,
+        trajectory,
     })
 }
 
@@ -292,7 +457,7 @@ pub fn run(
         "intervals",
         (p.description.settings.intervals * p.sims.len()) as u64,
     );
-    let trajectory = run.trajectory.as_ref();
+    let trajectory = p.trajectory.as_ref();
     let outcomes: Vec<anyhow::Result<ReplicaOutcome>> = p
         .sims
         .into_par_iter()
@@ -425,7 +590,7 @@ struct Replica<'a> {
     description: &'a RunDescription,
     dir: PathBuf,
     k: usize,
-    trajectory: Option<&'a TrajectorySpec>,
+    trajectory: Option<&'a Trajectory>,
 }
 
 /// What one replica hands back.

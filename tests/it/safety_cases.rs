@@ -664,3 +664,128 @@ fn every_printing_command_survives_a_closed_or_full_standard_output() {
         }
     }
 }
+
+/// The number of frames of an extended-XYZ trajectory (its comment lines).
+fn frames(path: &Path) -> usize {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("Lattice="))
+        .count()
+}
+
+/// `md --trajectory FILE`: every check of FILE runs before the run folder is made (a folder, a missing folder, a
+/// file for a folder: exit 2 naming `--trajectory` and the path, no run folder, so the corrected run needs no
+/// `--force`); an existing FILE is replaced only with `--force` and only if grancasimir wrote it (a user's file and
+/// another run's `summary.json` are left as they were); a resume appends to its own trajectory only; a FILE named
+/// in the run folder goes with the folder, also when `--force` replaces it.
+#[test]
+fn md_trajectory_is_checked_before_the_run_folder_and_never_replaces_a_users_file() {
+    let base = scratch("trajectory");
+    let config = tiny_config(&base);
+    let out = base.join("run");
+    let at = |p: &Path| p.to_str().unwrap().to_string();
+    let precious = base.join("precious.txt");
+    std::fs::write(&precious, "my precious notes\n").unwrap();
+    let refused = |extra: &[&str], says: &[&str]| {
+        let o = md(&config, &out, extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("`--trajectory`"), "{extra:?}: {e}");
+        for s in says {
+            assert!(e.contains(s), "{extra:?}: {e}");
+        }
+        assert!(!out.exists(), "{extra:?}: the run folder was made");
+    };
+    let p = at(&precious);
+    refused(&["--trajectory", &p], &[&p, "exists; pass --force"]);
+    refused(
+        &["--trajectory", &p, "--force"],
+        &[&p, "not written by grancasimir"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(&precious).unwrap(),
+        "my precious notes\n"
+    );
+    let folder = at(&base);
+    refused(&["--trajectory", &folder], &[&folder, "is a folder"]);
+    let missing = at(&base.join("missing/run.xyz"));
+    refused(&["--trajectory", &missing], &[&missing, "does not exist"]);
+    let under_file = at(&precious.join("run.xyz"));
+    refused(&["--trajectory", &under_file], &["is not a folder"]);
+    refused(
+        &["--trajectory", &at(&out.join("summary.json"))],
+        &["a file of the run folder itself"],
+    );
+    // The corrected run needs no --force; another run's summary.json is not a trajectory to replace.
+    let file = base.join("run.xyz");
+    let o = md(&config, &out, &["--trajectory", &at(&file)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&file), 4);
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let other = base.join("other");
+    let o = md(
+        &config,
+        &other,
+        &["--trajectory", &at(&out.join("summary.json")), "--force"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not written by grancasimir"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.json")).unwrap(),
+        summary
+    );
+    assert!(!other.exists());
+    // Its own trajectory: refused without --force, replaced with it.
+    let o = md(&config, &other, &["--trajectory", &at(&file)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("pass --force") && !other.exists());
+    let o = md(
+        &config,
+        &other,
+        &["--trajectory", &at(&file), "--force", "--intervals", "2"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&file), 3);
+    // A resume appends to its own trajectory, and to nothing else.
+    let o = run_cli(&[
+        "md",
+        "--resume",
+        &at(&other),
+        "--intervals",
+        "4",
+        "--trajectory",
+        &at(&file),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&file), 5);
+    let o = run_cli(&[
+        "md",
+        "--resume",
+        &at(&other),
+        "--intervals",
+        "5",
+        "--trajectory",
+        &p,
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("appends only to its own files"));
+    assert_eq!(
+        std::fs::read_to_string(&precious).unwrap(),
+        "my precious notes\n"
+    );
+    // A trajectory in the run folder: written there, and kept when --force replaces the folder.
+    let inside = base.join("inside");
+    let traj = at(&inside.join("run.xyz"));
+    let o = md(&config, &inside, &["--trajectory", &traj]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&inside.join("run.xyz")), 4);
+    let o = md(
+        &config,
+        &inside,
+        &["--trajectory", &traj, "--force", "--intervals", "2"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&inside.join("run.xyz")), 3);
+    let _ = std::fs::remove_dir_all(&base);
+}
