@@ -38,6 +38,7 @@ const CSV_STEM: &str = "field";
 /// Arguments of `grancasimir field`.
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
+#[command(group(clap::ArgGroup::new(crate::cli::flags::WRITTEN).args(["out", "plot"]).multiple(true)))]
 pub struct Args {
     /// Configuration file of the fixed intruders (TOML; see data/configs/).
     #[arg(default_value = DEFAULT_CONFIG)]
@@ -118,7 +119,7 @@ const MAX_PRINTED: usize = 12;
 /// Run `grancasimir field`: compute and write, then print the equilibria and the point table.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
-    check_plot_paths(&settings.plot)?;
+    check_plot_paths(&settings.plot, &args.output)?;
     let resolved = settings.model.resolve(&settings.config)?;
     args.output.prepare(&crate::study::suffixed_names(
         CSV_STEM,

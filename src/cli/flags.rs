@@ -157,7 +157,9 @@ impl FluidFlags {
 }
 
 /// The output folder of a command that writes result files (`force`, `nonadditivity`, `structure`, `phase`,
-/// `field`): docs/configuration.md, "Output folders".
+/// `field`): docs/configuration.md, "Output folders". A command that flattens these flags defines the group
+/// [`WRITTEN`] of the flags that name what it writes (`--out`, and `--plot` where it draws figures), one of which
+/// `--force` needs.
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct OutputFolderFlags {
     /// Output folder for the CSV files (created if missing; an existing non-empty folder is used only with
@@ -165,10 +167,14 @@ pub struct OutputFolderFlags {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Write into an existing non-empty --out folder: only files that grancasimir wrote (first line `# grancasimir`)
-    /// are replaced; any other file of the same name stops the command before it computes.
-    #[arg(long, requires = "out")]
+    /// are replaced; any other file of the same name stops the command before it computes. Where the command
+    /// draws figures, also replace existing --plot files.
+    #[arg(long, requires = WRITTEN)]
     pub force: bool,
 }
+
+/// The group of the flags that name what a command writes (`--out`, `--plot`), one of which `--force` needs.
+pub const WRITTEN: &str = "written";
 
 impl OutputFolderFlags {
     /// Check the folder and create it, before any work, for the files `names` that the command will write in it;
@@ -185,13 +191,27 @@ impl OutputFolderFlags {
     }
 }
 
-/// Check that every figure path names a format that can be drawn (.png, .svg, .pdf), before any work.
+/// Check every figure path, before any work (and before the `--out` folder of `output` is made): it names a
+/// format that can be drawn (.png, .svg, .pdf), its folder exists (or is the `--out` folder) and it is not a
+/// folder, and a file already there is replaced only with `--force`.
 ///
 /// # Errors
-/// The first path with another extension.
-pub fn check_plot_paths<'a>(paths: impl IntoIterator<Item = &'a PathBuf>) -> crate::Result<()> {
+/// The first path that fails, naming `--plot` ([`crate::io::folder::check_output_file`]).
+pub fn check_plot_paths<'a>(
+    paths: impl IntoIterator<Item = &'a PathBuf>,
+    output: &OutputFolderFlags,
+) -> crate::Result<()> {
     for path in paths {
         crate::plot::format_of(path)?;
+        crate::io::folder::check_output_file(
+            "--plot",
+            path,
+            output.out.as_deref(),
+            crate::io::folder::Existing::Replace {
+                force: output.force,
+                own: None,
+            },
+        )?;
     }
     Ok(())
 }

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 /// Arguments of `grancasimir force`.
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
+#[command(group(clap::ArgGroup::new(crate::cli::flags::WRITTEN).args(["out"]).multiple(true)))]
 pub struct Args {
     /// Configuration file (TOML: phi, alpha, box_side, `[[intruder]]` tables with x, y, radius; see data/configs/).
     pub config: PathBuf,

@@ -12,6 +12,7 @@ use std::path::PathBuf;
 /// Arguments of `grancasimir nonadditivity`.
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
+#[command(group(clap::ArgGroup::new(crate::cli::flags::WRITTEN).args(["out"]).multiple(true)))]
 pub struct Args {
     /// Configuration file (TOML; see data/configs/triple-x.toml).
     pub config: PathBuf,

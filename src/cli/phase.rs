@@ -51,6 +51,7 @@ const CSV_STEM: &str = "phase";
 /// Arguments of `grancasimir phase`.
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
+#[command(group(clap::ArgGroup::new(crate::cli::flags::WRITTEN).args(["out", "plot"]).multiple(true)))]
 pub struct Args {
     /// The plane: x-y parameters, the third fixed.
     #[arg(long, value_enum, default_value = "phi-alpha")]
@@ -148,7 +149,7 @@ impl Args {
 /// `--rows`).
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
-    check_plot_paths(&settings.plot)?;
+    check_plot_paths(&settings.plot, &args.output)?;
     args.output.prepare(&crate::study::suffixed_names(
         CSV_STEM,
         &study::CSV_SUFFIXES,

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 /// Arguments of `grancasimir structure`.
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
+#[command(group(clap::ArgGroup::new(crate::cli::flags::WRITTEN).args(["out", "plot"]).multiple(true)))]
 pub struct Args {
     /// Packing fraction(s) phi, comma-separated (e.g. 0.24,0.66): one table (and one figure panel) each.
     #[arg(long, value_delimiter = ',')]
@@ -57,7 +58,7 @@ impl Args {
 /// Run `grancasimir structure`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
-    check_plot_paths(&settings.plot)?;
+    check_plot_paths(&settings.plot, &args.output)?;
     args.output.prepare(&[CSV_FILE.to_string()])?;
     let output = compute(&settings)?;
     for table in &output.tables {

@@ -789,3 +789,71 @@ fn md_trajectory_is_checked_before_the_run_folder_and_never_replaces_a_users_fil
     assert_eq!(frames(&inside.join("run.xyz")), 3);
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `--plot FILE` of `phase`, `structure` and `field`: checked before any work: a missing folder is refused by
+/// name (not made), an existing file is replaced only with `--force` (which needs no `--out` here); a figure in
+/// the `--out` folder the command makes is fine.
+#[test]
+fn plot_files_are_checked_before_any_work_and_replaced_only_with_force() {
+    let base = scratch("plot-files");
+    let at = |p: &Path| p.to_str().unwrap().to_string();
+    let users = base.join("user.png");
+    std::fs::write(&users, "my own figure").unwrap();
+    let missing = base.join("missing/dir/x.png");
+    let commands: [&[&str]; 3] = [
+        &["phase", "--nx", "3", "--ny", "3"],
+        &["structure", "--phi", "0.3", "--points", "5"],
+        &["field", "--grid", "4x4", "--seeds", "1"],
+    ];
+    for command in commands {
+        for (extra, says) in [
+            (
+                vec!["--plot", users.to_str().unwrap()],
+                "exists; pass --force",
+            ),
+            (
+                vec!["--plot", missing.to_str().unwrap(), "--force"],
+                "missing/dir does not exist",
+            ),
+        ] {
+            let mut a = command.to_vec();
+            a.extend(&extra);
+            let started = Instant::now();
+            let o = run_cli(&a);
+            assert_eq!(o.status.code(), Some(2), "{a:?}: {}", stderr(&o));
+            let e = stderr(&o);
+            assert!(e.contains("`--plot`") && e.contains(says), "{a:?}: {e}");
+            assert!(started.elapsed() < Duration::from_secs(10), "{a:?}");
+        }
+        assert_eq!(std::fs::read_to_string(&users).unwrap(), "my own figure");
+        assert!(!base.join("missing").exists());
+    }
+    let out = base.join("out");
+    let inside = at(&out.join("s.png"));
+    let o = run_cli(&[
+        "structure",
+        "--phi",
+        "0.3",
+        "--points",
+        "5",
+        "--out",
+        &at(&out),
+        "--plot",
+        &inside,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("s.png").exists() && out.join("structure.csv").exists());
+    let o = run_cli(&[
+        "structure",
+        "--phi",
+        "0.3",
+        "--points",
+        "5",
+        "--plot",
+        &at(&users),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&users).unwrap().starts_with(b"\x89PNG"));
+    let _ = std::fs::remove_dir_all(&base);
+}
