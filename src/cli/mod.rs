@@ -8,6 +8,7 @@ pub mod bench;
 pub mod field;
 pub mod flags;
 pub mod force;
+pub mod man;
 pub mod md;
 pub mod nonadditivity;
 pub mod phase;
@@ -70,9 +71,14 @@ pub enum Command {
     },
     /// Write the manual pages (grancasimir.1 and one per command, roff) into a folder.
     Man {
-        /// The folder (created).
+        /// The folder (created if missing and marked as grancasimir's; an existing non-empty folder is used only
+        /// with --force).
         #[arg(long, default_value = "target/man")]
         out: std::path::PathBuf,
+        /// Write into an existing non-empty --out folder, only if `grancasimir man` wrote it (its .grancasimir-run
+        /// marker says so): only grancasimir's own manual pages are replaced, other files are left alone.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -97,10 +103,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             clap_complete::generate(shell, &mut command, "grancasimir", &mut std::io::stdout());
             Ok(())
         }
-        Command::Man { out } => {
+        Command::Man { out, force } => {
             let command = <Cli as clap::CommandFactory>::command();
-            crate::io::fs::create_dir_all(&out)?;
-            clap_mangen::generate_to(command, &out).map_err(|e| crate::Error::io(&out, e))?;
+            man::run(command, &out, force)?;
             println!("wrote the manual pages into {}", out.display());
             Ok(())
         }

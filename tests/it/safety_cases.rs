@@ -857,3 +857,61 @@ fn plot_files_are_checked_before_any_work_and_replaced_only_with_force() {
     assert!(std::fs::read(&users).unwrap().starts_with(b"\x89PNG"));
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `man --out DIR`: a user's folder is refused (without `--force`: it exists; with it: it has no marker), and a
+/// folder of `man`'s own is reused only with `--force`, replacing only grancasimir's pages.
+#[test]
+fn man_refuses_a_users_folder_and_replaces_only_its_own_pages() {
+    let base = scratch("man");
+    let mine = base.join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("grancasimir.1"), "my own page\n").unwrap();
+    for extra in [&[][..], &["--force"][..]] {
+        let mut a = vec!["man", "--out", mine.to_str().unwrap()];
+        a.extend(extra);
+        let o = run_cli(&a);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("mine"), "{}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(mine.join("grancasimir.1")).unwrap(),
+            "my own page\n"
+        );
+    }
+    assert_eq!(std::fs::read_dir(&mine).unwrap().count(), 1);
+    let own = base.join("pages");
+    let out = own.to_str().unwrap();
+    assert!(run_cli(&["man", "--out", out]).status.success());
+    let page = std::fs::read_to_string(own.join("grancasimir-md.1")).unwrap();
+    let o = run_cli(&["man", "--out", out]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("pass --force"), "{}", stderr(&o));
+    std::fs::write(own.join("notes.txt"), "mine").unwrap();
+    std::fs::write(own.join("grancasimir-md.1"), "stale").unwrap();
+    std::fs::write(own.join("grancasimir-force.1"), "").unwrap();
+    let o = run_cli(&["man", "--out", out, "--force"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("grancasimir-force.1")
+            && stderr(&o).contains("not written by grancasimir"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(own.join("grancasimir-md.1")).unwrap(),
+        "stale"
+    );
+    std::fs::remove_file(own.join("grancasimir-force.1")).unwrap();
+    std::fs::write(own.join("grancasimir-md.1"), &page[..page.len() / 2]).unwrap();
+    let o = run_cli(&["man", "--out", out, "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(own.join("grancasimir-md.1")).unwrap(),
+        page
+    );
+    assert!(own.join("grancasimir-force.1").exists());
+    assert_eq!(
+        std::fs::read_to_string(own.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
