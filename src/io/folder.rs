@@ -557,9 +557,9 @@ pub fn same_folder(a: &Path, b: &Path) -> bool {
 }
 
 /// Check, before any work, the file `path` that flag `flag` names for the command to write (a figure, a
-/// trajectory): its folder exists and is a folder, or is `made` (a folder the command makes before it writes the
-/// file, its `--out`); it is not a folder; and a file already there is left alone unless `existing` allows it.
-/// Returns whether a file is there.
+/// trajectory): its folder exists and is a folder, or is `made` or one of its parents (a folder the command makes,
+/// with its parents, before it writes the file: its `--out`); it is not a folder; and a file already there is left
+/// alone unless `existing` allows it. Returns whether a file is there.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming `flag` and `path`: a folder, a missing folder or one that is a file, a
@@ -586,9 +586,9 @@ pub fn check_output_file(
                 parent.display()
             ))
         }
-        // The folder the command makes first (its --out): nothing is in it yet.
+        // The folder the command makes first (its --out, with its parents): nothing is in it yet.
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            if made.is_some_and(|m| same_folder(parent, m)) {
+            if made.is_some_and(|m| m.ancestors().any(|a| same_folder(parent, a))) {
                 return Ok(false);
             }
             return refuse(format!(
@@ -705,7 +705,16 @@ mod tests {
         assert!(
             !check_output_file("--plot", &out.join("f.png"), Some(&out), replace(false)).unwrap()
         );
-        assert!(!out.exists());
+        // ... or one of its parents (made with it).
+        let deep = base.join("new/out");
+        assert!(!check_output_file(
+            "--plot",
+            &base.join("new/f.png"),
+            Some(&deep),
+            replace(true)
+        )
+        .unwrap());
+        assert!(!out.exists() && !deep.exists());
         let e = message(check_output_file(
             "--plot",
             &base.join("no/f.png"),

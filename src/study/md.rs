@@ -120,7 +120,8 @@ enum TrajectoryPlace {
 }
 
 /// Check the trajectory file of `spec` for a run that starts as `start` (`shard`: the number of the shard a new
-/// run runs), before any folder is made or opened.
+/// run runs), before any folder is made or opened. A new run makes its folder with its parents: FILE's folder may
+/// be one of them.
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `--trajectory` and the path.
@@ -133,16 +134,17 @@ fn check_trajectory(
     const FLAG: &str = "--trajectory";
     let refuse =
         |reason: &str| crate::Error::invalid(FLAG, format!("{}: {reason}", spec.path.display()));
-    // The run folder (and the folder a resumed replacement is to replace); `made`: the root of a sharded run.
+    // The run folder (and the folder a resumed replacement is to replace); `made`: the folder `--out` of a new
+    // run (the root of a sharded one), made with its parents.
     let (folders, made, force) = match start {
-        MdStart::New { out, force, .. } => match shard {
-            Some(index) => (
-                vec![out.join("shards").join(index.to_string())],
-                Some(out.as_path()),
-                *force,
-            ),
-            None => (vec![out.clone()], None, *force),
-        },
+        MdStart::New { out, force, .. } => (
+            vec![match shard {
+                Some(index) => out.join("shards").join(index.to_string()),
+                None => out.clone(),
+            }],
+            Some(out.as_path()),
+            *force,
+        ),
         MdStart::Resume(dir) => {
             let mut folders = vec![dir.clone()];
             if let Some(name) = crate::io::folder::read_marker(dir)

@@ -677,8 +677,9 @@ fn frames(path: &Path) -> usize {
 /// `md --trajectory FILE`: every check of FILE runs before the run folder is made (a folder, a missing folder, a
 /// file for a folder: exit 2 naming `--trajectory` and the path, no run folder, so the corrected run needs no
 /// `--force`); an existing FILE is replaced only with `--force` and only if grancasimir wrote it (a user's file and
-/// another run's `summary.json` are left as they were); a resume appends to its own trajectory only; a FILE named
-/// in the run folder goes with the folder, also when `--force` replaces it.
+/// another run's `summary.json` are left as they were); a resume appends to its own trajectory only; FILE may be
+/// in a parent of the run folder that the run makes; a FILE named in the run folder goes with the folder, also
+/// when `--force` replaces it.
 #[test]
 fn md_trajectory_is_checked_before_the_run_folder_and_never_replaces_a_users_file() {
     let base = scratch("trajectory");
@@ -774,6 +775,12 @@ fn md_trajectory_is_checked_before_the_run_folder_and_never_replaces_a_users_fil
         std::fs::read_to_string(&precious).unwrap(),
         "my precious notes\n"
     );
+    // Beside a run folder made with its parents.
+    let deep = base.join("new/run");
+    let beside = base.join("new/run.xyz");
+    let o = md(&config, &deep, &["--trajectory", &at(&beside)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&beside), 4);
     // A trajectory in the run folder: written there, and kept when --force replaces the folder.
     let inside = base.join("inside");
     let traj = at(&inside.join("run.xyz"));
@@ -792,7 +799,7 @@ fn md_trajectory_is_checked_before_the_run_folder_and_never_replaces_a_users_fil
 
 /// `--plot FILE` of `phase`, `structure` and `field`: checked before any work: a missing folder is refused by
 /// name (not made), an existing file is replaced only with `--force` (which needs no `--out` here); a figure in
-/// the `--out` folder the command makes is fine.
+/// the `--out` folder the command makes, or in one of the parents it makes with it, is fine.
 #[test]
 fn plot_files_are_checked_before_any_work_and_replaced_only_with_force() {
     let base = scratch("plot-files");
@@ -828,8 +835,10 @@ fn plot_files_are_checked_before_any_work_and_replaced_only_with_force() {
         assert_eq!(std::fs::read_to_string(&users).unwrap(), "my own figure");
         assert!(!base.join("missing").exists());
     }
-    let out = base.join("out");
-    let inside = at(&out.join("s.png"));
+    // In the --out folder the command makes, or in one of the parents it makes with it.
+    let made = base.join("made");
+    let out = made.join("out");
+    let plots = format!("{},{}", at(&out.join("s.png")), at(&made.join("s.svg")));
     let o = run_cli(&[
         "structure",
         "--phi",
@@ -839,10 +848,11 @@ fn plot_files_are_checked_before_any_work_and_replaced_only_with_force() {
         "--out",
         &at(&out),
         "--plot",
-        &inside,
+        &plots,
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.join("s.png").exists() && out.join("structure.csv").exists());
+    assert!(made.join("s.svg").exists());
     let o = run_cli(&[
         "structure",
         "--phi",
