@@ -1103,3 +1103,264 @@ fn tiny_wavenumbers_and_grid_ends_are_named_errors() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// The number of frames of an extended-XYZ trajectory (its comment lines).
+fn frames(path: &Path) -> usize {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("Lattice="))
+        .count()
+}
+
+/// `md --trajectory FILE`: every check of FILE runs before the run folder is made (a folder, a missing folder, a
+/// file for a folder: exit 2 naming `--trajectory` and the path, no run folder, so the corrected run needs no
+/// `--force`); an existing FILE is replaced only with `--force` and only if grancasimir wrote it (a user's file and
+/// another run's `summary.json` are left as they were); a resume appends to its own trajectory only; FILE may be
+/// in a parent of the run folder that the run makes; a FILE named in the run folder goes with the folder, also
+/// when `--force` replaces it.
+#[test]
+fn md_trajectory_is_checked_before_the_run_folder_and_never_replaces_a_users_file() {
+    let base = scratch("trajectory");
+    let config = tiny_config(&base);
+    let out = base.join("run");
+    let at = |p: &Path| p.to_str().unwrap().to_string();
+    let precious = base.join("precious.txt");
+    std::fs::write(&precious, "my precious notes\n").unwrap();
+    let refused = |extra: &[&str], says: &[&str]| {
+        let o = md(&config, &out, extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("`--trajectory`"), "{extra:?}: {e}");
+        for s in says {
+            assert!(e.contains(s), "{extra:?}: {e}");
+        }
+        assert!(!out.exists(), "{extra:?}: the run folder was made");
+    };
+    let p = at(&precious);
+    refused(&["--trajectory", &p], &[&p, "exists; pass --force"]);
+    refused(
+        &["--trajectory", &p, "--force"],
+        &[&p, "not written by grancasimir"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(&precious).unwrap(),
+        "my precious notes\n"
+    );
+    let folder = at(&base);
+    refused(&["--trajectory", &folder], &[&folder, "is a folder"]);
+    let missing = at(&base.join("missing/run.xyz"));
+    refused(&["--trajectory", &missing], &[&missing, "does not exist"]);
+    let under_file = at(&precious.join("run.xyz"));
+    refused(&["--trajectory", &under_file], &["is not a folder"]);
+    refused(
+        &["--trajectory", &at(&out.join("summary.json"))],
+        &["a file of the run folder itself"],
+    );
+    // The corrected run needs no --force; another run's summary.json is not a trajectory to replace.
+    let file = base.join("run.xyz");
+    let o = md(&config, &out, &["--trajectory", &at(&file)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&file), 4);
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let other = base.join("other");
+    let o = md(
+        &config,
+        &other,
+        &["--trajectory", &at(&out.join("summary.json")), "--force"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not written by grancasimir"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.json")).unwrap(),
+        summary
+    );
+    assert!(!other.exists());
+    // Its own trajectory: refused without --force, replaced with it.
+    let o = md(&config, &other, &["--trajectory", &at(&file)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("pass --force") && !other.exists());
+    let o = md(
+        &config,
+        &other,
+        &["--trajectory", &at(&file), "--force", "--intervals", "2"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&file), 3);
+    // A resume appends to its own trajectory, and to nothing else.
+    let o = run_cli(&[
+        "md",
+        "--resume",
+        &at(&other),
+        "--intervals",
+        "4",
+        "--trajectory",
+        &at(&file),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&file), 5);
+    let o = run_cli(&[
+        "md",
+        "--resume",
+        &at(&other),
+        "--intervals",
+        "5",
+        "--trajectory",
+        &p,
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("appends only to its own files"));
+    assert_eq!(
+        std::fs::read_to_string(&precious).unwrap(),
+        "my precious notes\n"
+    );
+    // Beside a run folder made with its parents.
+    let deep = base.join("new/run");
+    let beside = base.join("new/run.xyz");
+    let o = md(&config, &deep, &["--trajectory", &at(&beside)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&beside), 4);
+    // A trajectory in the run folder: written there, and kept when --force replaces the folder.
+    let inside = base.join("inside");
+    let traj = at(&inside.join("run.xyz"));
+    let o = md(&config, &inside, &["--trajectory", &traj]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&inside.join("run.xyz")), 4);
+    let o = md(
+        &config,
+        &inside,
+        &["--trajectory", &traj, "--force", "--intervals", "2"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(frames(&inside.join("run.xyz")), 3);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `--plot FILE` of `phase`, `structure` and `field`: checked before any work: a missing folder is refused by
+/// name (not made), an existing file is replaced only with `--force` (which needs no `--out` here); a figure in
+/// the `--out` folder the command makes, or in one of the parents it makes with it, is fine.
+#[test]
+fn plot_files_are_checked_before_any_work_and_replaced_only_with_force() {
+    let base = scratch("plot-files");
+    let at = |p: &Path| p.to_str().unwrap().to_string();
+    let users = base.join("user.png");
+    std::fs::write(&users, "my own figure").unwrap();
+    let missing = base.join("missing/dir/x.png");
+    let commands: [&[&str]; 3] = [
+        &["phase", "--nx", "3", "--ny", "3"],
+        &["structure", "--phi", "0.3", "--points", "5"],
+        &["field", "--grid", "4x4", "--seeds", "1"],
+    ];
+    for command in commands {
+        for (extra, says) in [
+            (
+                vec!["--plot", users.to_str().unwrap()],
+                "exists; pass --force",
+            ),
+            (
+                vec!["--plot", missing.to_str().unwrap(), "--force"],
+                "missing/dir does not exist",
+            ),
+        ] {
+            let mut a = command.to_vec();
+            a.extend(&extra);
+            let started = Instant::now();
+            let o = run_cli(&a);
+            assert_eq!(o.status.code(), Some(2), "{a:?}: {}", stderr(&o));
+            let e = stderr(&o);
+            assert!(e.contains("`--plot`") && e.contains(says), "{a:?}: {e}");
+            assert!(started.elapsed() < Duration::from_secs(10), "{a:?}");
+        }
+        assert_eq!(std::fs::read_to_string(&users).unwrap(), "my own figure");
+        assert!(!base.join("missing").exists());
+    }
+    // In the --out folder the command makes, or in one of the parents it makes with it.
+    let made = base.join("made");
+    let out = made.join("out");
+    let plots = format!("{},{}", at(&out.join("s.png")), at(&made.join("s.svg")));
+    let o = run_cli(&[
+        "structure",
+        "--phi",
+        "0.3",
+        "--points",
+        "5",
+        "--out",
+        &at(&out),
+        "--plot",
+        &plots,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("s.png").exists() && out.join("structure.csv").exists());
+    assert!(made.join("s.svg").exists());
+    let o = run_cli(&[
+        "structure",
+        "--phi",
+        "0.3",
+        "--points",
+        "5",
+        "--plot",
+        &at(&users),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&users).unwrap().starts_with(b"\x89PNG"));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `man --out DIR`: a user's folder is refused (without `--force`: it exists; with it: it has no marker), and a
+/// folder of `man`'s own is reused only with `--force`, replacing only grancasimir's pages.
+#[test]
+fn man_refuses_a_users_folder_and_replaces_only_its_own_pages() {
+    let base = scratch("man");
+    let mine = base.join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("grancasimir.1"), "my own page\n").unwrap();
+    for extra in [&[][..], &["--force"][..]] {
+        let mut a = vec!["man", "--out", mine.to_str().unwrap()];
+        a.extend(extra);
+        let o = run_cli(&a);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("mine"), "{}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(mine.join("grancasimir.1")).unwrap(),
+            "my own page\n"
+        );
+    }
+    assert_eq!(std::fs::read_dir(&mine).unwrap().count(), 1);
+    let own = base.join("pages");
+    let out = own.to_str().unwrap();
+    assert!(run_cli(&["man", "--out", out]).status.success());
+    let page = std::fs::read_to_string(own.join("grancasimir-md.1")).unwrap();
+    let o = run_cli(&["man", "--out", out]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("pass --force"), "{}", stderr(&o));
+    std::fs::write(own.join("notes.txt"), "mine").unwrap();
+    std::fs::write(own.join("grancasimir-md.1"), "stale").unwrap();
+    std::fs::write(own.join("grancasimir-force.1"), "").unwrap();
+    let o = run_cli(&["man", "--out", out, "--force"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("grancasimir-force.1")
+            && stderr(&o).contains("not written by grancasimir"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(own.join("grancasimir-md.1")).unwrap(),
+        "stale"
+    );
+    std::fs::remove_file(own.join("grancasimir-force.1")).unwrap();
+    std::fs::write(own.join("grancasimir-md.1"), &page[..page.len() / 2]).unwrap();
+    let o = run_cli(&["man", "--out", out, "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(own.join("grancasimir-md.1")).unwrap(),
+        page
+    );
+    assert!(own.join("grancasimir-force.1").exists());
+    assert_eq!(
+        std::fs::read_to_string(own.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
