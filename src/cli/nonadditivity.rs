@@ -23,14 +23,14 @@ pub struct Args {
     /// Sweep the x position of this intruder (SSW12 Fig. 3c sweeps C).
     #[arg(long, requires_all = ["from", "to"])]
     pub sweep_x: Option<String>,
-    /// First x of the sweep (length, r).
-    #[arg(long)]
+    /// First x of the sweep (length, r; with --sweep-x).
+    #[arg(long, requires = "sweep_x")]
     pub from: Option<f64>,
-    /// Last x of the sweep (length, r).
-    #[arg(long)]
+    /// Last x of the sweep (length, r; with --sweep-x).
+    #[arg(long, requires = "sweep_x")]
     pub to: Option<f64>,
-    /// Number of sweep points (2 to 100000).
-    #[arg(long, default_value_t = 21)]
+    /// Number of sweep points (2 to 100000; with --sweep-x).
+    #[arg(long, default_value_t = 21, requires = "sweep_x")]
     pub points: usize,
     /// State-point and model flags.
     #[command(flatten)]

@@ -14,8 +14,8 @@ pub struct Args {
     /// Packing fraction(s) phi, comma-separated (e.g. 0.24,0.66): one table (and one figure panel) each.
     #[arg(long, value_delimiter = ',')]
     pub phi: Vec<f64>,
-    /// Wavenumbers k (1/r), comma-separated; overrides the log grid.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Wavenumbers k (1/r), comma-separated, instead of the log grid (not with --k-min, --k-max, --points).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["k_min", "k_max", "points"])]
     pub k: Vec<f64>,
     /// Smallest k of the log grid (1/r) [default 1e-3].
     #[arg(long)]

@@ -934,3 +934,49 @@ fn structure_from_a_folder_without_a_finished_run_names_the_flag() {
     assert!(!e.contains("checkpoint"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Flags that only mean something with another one are refused without it, instead of being ignored without a
+/// word: the sweep's `--from`, `--to` and `--points` of `nonadditivity` need `--sweep-x`, and `structure --k`
+/// replaces the log grid, so it takes no `--k-min`, `--k-max` or `--points`.
+#[test]
+fn flags_that_would_be_ignored_are_refused() {
+    for (args, says) in [
+        (
+            &[
+                "nonadditivity",
+                "data/configs/triple-x.toml",
+                "--target",
+                "A",
+                "--points",
+                "5",
+            ][..],
+            "--sweep-x",
+        ),
+        (
+            &[
+                "nonadditivity",
+                "data/configs/triple-x.toml",
+                "--target",
+                "A",
+                "--from",
+                "5",
+                "--to",
+                "9",
+            ][..],
+            "--sweep-x",
+        ),
+        (
+            &["structure", "--phi", "0.3", "--k", "0.1", "--points", "3"][..],
+            "cannot be used with",
+        ),
+        (
+            &["structure", "--phi", "0.3", "--k", "0.1", "--k-min", "0.01"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let o = run_cli(args);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(says), "{args:?}: {e}");
+    }
+}
