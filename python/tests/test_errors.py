@@ -23,7 +23,7 @@ def cli_message(cli, *args):
         (lambda: gc.state(0.5, temperature=-1.0), ["state", "--phi", "0.5", "--temperature", "-1"],
          ["`--temperature` = -1"]),
         (lambda: gc.structure(0.66, 0.8, [0.1, -2.0]), ["structure", "--phi", "0.66", "--k", "0.1,-2"],
-         ["`--k` = -2", "k > 0"]),
+         ["`--k` = -2", "1e-9 <= k <= 1e6"]),
         (lambda: gc.forces(gc.Configuration.from_toml("data/configs/reference.toml"), phi=0.95),
          ["force", "data/configs/reference.toml", "--phi", "0.95"], ["`--phi` = 0.95"]),
         (lambda: gc.Simulation(tau=-5.0), ["md", "--tau=-5", "--out", "/nonexistent/never"],

@@ -179,11 +179,18 @@ fn print_summary(results: &Results, summary: &Summary, out: &Path) {
         results.enskog_collision_frequency,
         mean_and_error(&results.pressure, 5)
     );
+    let speed = if summary.collisions_per_cpu_second > 0.0 {
+        format!(
+            "{:.0} collisions per CPU-second",
+            summary.collisions_per_cpu_second
+        )
+    } else {
+        "no collisions run by this command".to_string()
+    };
     println!(
-        "collapse guard fired {} times in {} collisions; {:.0} collisions per CPU-second; wrote {}",
+        "collapse guard fired {} times in {} collisions; {speed}; wrote {}",
         results.guard_firings,
         results.collisions,
-        summary.collisions_per_cpu_second,
         out.display()
     );
 }

@@ -676,6 +676,16 @@ fn run_replica(
     let seed = r.description.seed(r.k);
     let sim = replica_simulation(r, sim, &checkpoint, say)?;
     progress.advance(sim.records().len() as u64);
+    let wanted = r.description.settings.intervals;
+    if sim.records().len() > wanted {
+        say(&format!(
+            "note: {} already has {} intervals, more than the {wanted} asked for: nothing to run, and the results \
+             are those of all {} (a run never drops what it measured)",
+            r.dir.display(),
+            sim.records().len(),
+            sim.records().len()
+        ));
+    }
     // Validated: 0 < checkpoint_minutes <= a year.
     let period = Duration::from_secs_f64(r.description.settings.checkpoint_minutes * 60.0);
     let description = r.description;

@@ -624,3 +624,48 @@ fn an_unsettled_warm_up_is_a_warning() {
     assert!(!settled.contains("settling"), "{settled}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A resume that asks for fewer intervals than the run has says so and keeps them all; the speed line does not
+/// claim 0 collisions per CPU-second for a command that ran none.
+#[test]
+fn a_resume_to_fewer_intervals_says_nothing_is_run() {
+    let dir = temp_dir("fewer");
+    let out = dir.join("run");
+    let o = run_cli(&[
+        "-q",
+        "md",
+        "--phi",
+        "0.3",
+        "--tau",
+        "1",
+        "--warmup",
+        "1",
+        "--intervals",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run_cli(&[
+        "-q",
+        "md",
+        "--resume",
+        out.to_str().unwrap(),
+        "--intervals",
+        "2",
+    ]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert!(o.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("already has 3 intervals, more than the 2 asked for"),
+        "{stderr}"
+    );
+    assert!(
+        stdout.contains("3 intervals") && stdout.contains("no collisions run by this command"),
+        "{stdout}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
