@@ -156,13 +156,15 @@ fn check_sizes(s: &[usize]) -> crate::Result<()> {
     // From 1000 disks the box (73 r at phi = 0.66) holds the reference pair at D_AB = 30 r with its
     // images; 100 disks gave a 33 r box and an overlap error that named no flag.
     if let Some(&n) = s.iter().find(|&&n| !(1000..=100_000_000).contains(&n)) {
+        let why = if n < 1000 {
+            "the box of a smaller system cannot hold the reference pair".to_string()
+        } else {
+            format!("{n} disks would need about {:.3} GiB of memory", gib(n))
+        };
         return Err(crate::Error::out_of_range(
             "--sizes",
             n as f64,
-            format!(
-                "1000 <= size <= 1e8 disks (the box of a smaller system cannot hold the reference pair; {n} disks would need about {:.3} GiB of memory)",
-                gib(n)
-            ),
+            format!("1000 <= size <= 1e8 disks ({why})"),
         ));
     }
     for &n in s {

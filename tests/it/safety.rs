@@ -344,6 +344,15 @@ fn huge_and_empty_sizes_are_errors_naming_the_flag() {
         let o = run_cli(&["bench", "md", "--sizes", size]);
         assert_eq!(o.status.code(), Some(2), "{size}: {}", stderr(&o));
         assert!(stderr(&o).contains("--sizes"), "{}", stderr(&o));
+        // Too small is about the box, too large about the memory (a small size said "about 0.000 GiB").
+        let small = size != "1000000000";
+        assert_eq!(
+            stderr(&o).contains("cannot hold the reference pair"),
+            small,
+            "{}",
+            stderr(&o)
+        );
+        assert_eq!(stderr(&o).contains("GiB"), !small, "{}", stderr(&o));
     }
 }
 
