@@ -124,6 +124,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let resolved = settings.model.resolve(&settings.config)?;
     // Every check before the output folder is made (execute_with checks again, for its other callers).
     study::check(&settings, &resolved)?;
+    // The state point's and the fixed configuration's warnings (phi past the fluid branch, intruders closer
+    // than 3R), as `force` prints them.
+    crate::cli::print_warnings(&resolved.warnings);
     args.output.prepare(&crate::study::suffixed_names(
         CSV_STEM,
         &study::CSV_SUFFIXES,

@@ -150,6 +150,9 @@ impl Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
     check_plot_paths(&settings.plot, &args.output)?;
+    if let Some(w) = settings.fluid_branch_warning() {
+        crate::cli::print_warnings(&[w]);
+    }
     args.output.prepare(&crate::study::suffixed_names(
         CSV_STEM,
         &study::CSV_SUFFIXES,

@@ -243,6 +243,27 @@ impl PhaseSettings {
         }
     }
 
+    /// A warning when the slice reaches past the fluid branch of hard disks (phi above about 0.70, where the
+    /// equation of state and Enskog theory are doubtful), as the state point of `force` or `field` warns.
+    pub fn fluid_branch_warning(&self) -> Option<String> {
+        let (px, py, pf) = self.plane.parameters();
+        let limit = crate::state_point::FLUID_BRANCH_LIMIT;
+        let largest = if px == Parameter::Phi || py == Parameter::Phi {
+            self.range(Parameter::Phi).1
+        } else if pf == Parameter::Phi {
+            let fixed = self.fixed_value().unwrap_or(f64::NAN);
+            self.others.iter().flatten().fold(fixed, |a, &b| a.max(b))
+        } else {
+            return None;
+        };
+        (largest > limit).then(|| {
+            format!(
+                "the slice reaches phi = {largest}, above the fluid branch of hard disks (about {limit}); the \
+                 fluid equation of state and Enskog theory are doubtful there"
+            )
+        })
+    }
+
     fn range(&self, p: Parameter) -> (f64, f64) {
         match p {
             Parameter::Phi => self.phi_range.unwrap_or(DEFAULT_PHI_RANGE),

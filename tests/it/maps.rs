@@ -195,6 +195,41 @@ fn phase_names_a_bad_fixed_value_box_or_radius_as_the_flag() {
     }
 }
 
+/// `phase` and `field` warn past the fluid branch (phi above 0.70) as `state`, `structure` and `force` do; the
+/// default slice does not.
+#[test]
+fn phase_and_field_warn_past_the_fluid_branch() {
+    let warned = |args: &[&str]| {
+        let o = run_cli(args);
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(o.status.success(), "{args:?}: {e}");
+        e.contains("warning:") && e.contains("above the fluid branch")
+    };
+    assert!(warned(&[
+        "-q",
+        "phase",
+        "--grid",
+        "3x3",
+        "--others",
+        "--phi-range",
+        "0.3,0.75"
+    ]));
+    assert!(warned(&[
+        "-q", "phase", "--plane", "d-alpha", "--fixed", "phi=0.72", "--grid", "3x3", "--others"
+    ]));
+    assert!(!warned(&["-q", "phase", "--grid", "3x3", "--others"]));
+    assert!(warned(&[
+        "-q",
+        "field",
+        "--phi",
+        "0.75",
+        "--grid",
+        "5x5",
+        "--trajectories",
+        "none"
+    ]));
+}
+
 /// What the tests pin of a field on the default square.
 #[derive(Debug)]
 struct FieldSummary {
