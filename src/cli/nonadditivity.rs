@@ -4,8 +4,8 @@
 
 use crate::cli::flags::{ModelFlags, OutputFolderFlags, OutputFormat};
 use crate::study::nonadditivity::{
-    check_sweep, compute, prepare, write, NonadditivityResult, NonadditivitySettings, Sweep,
-    CSV_FILE,
+    check_sweep, check_sweep_positions, compute, prepare, write, NonadditivityResult,
+    NonadditivitySettings, Sweep, CSV_FILE,
 };
 use crate::theory::casimir::Nonadditivity;
 use std::path::PathBuf;
@@ -110,8 +110,9 @@ fn print_result(result: &NonadditivityResult) {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = args.settings();
     check_sweep(&settings)?;
-    args.output.prepare(&[CSV_FILE.to_string()])?;
     let prepared = prepare(&settings)?;
+    check_sweep_positions(&settings, &prepared)?;
+    args.output.prepare(&[CSV_FILE.to_string()])?;
     crate::cli::print_warnings(&prepared.resolved.warnings);
     let result = compute(&settings, &prepared)?;
     match args.format {

@@ -94,6 +94,34 @@ pub fn check_sweep(settings: &NonadditivitySettings) -> crate::Result<()> {
     }
 }
 
+/// The sweep's ends are coordinates of the box, as in a configuration file (which refuses x outside `[0, L)`):
+/// a position outside was wrapped but printed as given.
+///
+/// # Errors
+/// `--from` or `--to` outside `[0, L)`, named with the box side.
+pub fn check_sweep_positions(
+    settings: &NonadditivitySettings,
+    prepared: &Prepared,
+) -> crate::Result<()> {
+    let Some(sweep) = &settings.sweep else {
+        return Ok(());
+    };
+    let side = prepared.resolved.configuration.box_side();
+    for (flag, x) in [("--from", sweep.from), ("--to", sweep.to)] {
+        if !(x.is_finite() && (0.0..side).contains(&x)) {
+            return Err(crate::Error::out_of_range(
+                flag,
+                x,
+                format!(
+                    "0 <= x < box_side = {} (a coordinate of the box, in r)",
+                    crate::error::show_value(side)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Resolve the configuration and the target.
 ///
 /// # Errors
@@ -130,6 +158,7 @@ pub fn compute(
     let moved = intruder_index(configuration, "--sweep-x", &sweep.intruder)?;
     let (from, to) = (sweep.from, sweep.to);
     check_sweep(settings)?;
+    check_sweep_positions(settings, prepared)?;
     let positions: Vec<f64> = (0..sweep.points)
         .map(|i| from + (to - from) * i as f64 / (sweep.points - 1) as f64)
         .collect();

@@ -980,3 +980,36 @@ fn flags_that_would_be_ignored_are_refused() {
         assert!(e.contains(says), "{args:?}: {e}");
     }
 }
+
+/// The ends of a `nonadditivity` sweep are coordinates of the box: outside `[0, L)` they are refused before any
+/// folder is made (they were wrapped, and printed as given).
+#[test]
+fn sweep_ends_outside_the_box_are_refused() {
+    let out = std::env::temp_dir().join(format!("gc-sweep-ends-{}", std::process::id()));
+    for (from, to, named) in [
+        ("-50", "55", "`--from` = -50"),
+        ("5", "1e9", "`--to` = 1e9"),
+    ] {
+        let o = run_cli(&[
+            "-q",
+            "nonadditivity",
+            "data/configs/triple-x.toml",
+            "--target",
+            "A",
+            "--sweep-x",
+            "C",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--points",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{e}");
+        assert!(e.contains(named) && e.contains("box_side = 200"), "{e}");
+        assert!(!out.exists());
+    }
+}
