@@ -27,7 +27,7 @@ pub struct Args {
     /// plan's `target_error`).
     #[arg(long)]
     pub target_error: Option<f64>,
-    /// Replicas per point (overrides the plan; they run in parallel).
+    /// Replicas per point, 1 to 1000 (overrides the plan; they run in parallel).
     #[arg(long)]
     pub replicas: Option<usize>,
     /// Base seed (overrides the plan).
