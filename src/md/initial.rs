@@ -31,6 +31,24 @@ fn clear_of_intruders(p: [f64; 2], configuration: &Configuration, radius: f64) -
     })
 }
 
+/// Whether the initial placement can reach `packing_fraction` (at most [`MAX_PLACEMENT_PACKING`]).
+///
+/// # Errors
+/// [`Error::OutOfRange`] naming `phi`.
+pub fn check_placement(packing_fraction: f64) -> Result<()> {
+    if packing_fraction > MAX_PLACEMENT_PACKING {
+        return Err(Error::out_of_range(
+            "phi",
+            packing_fraction,
+            format!(
+                "phi <= {MAX_PLACEMENT_PACKING} for the MD initial placement (free-area packing fraction; \
+                 hard disks crystallise above about 0.70)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Place `count` disks of radius `radius` without overlaps (see the module docs).
 ///
 /// # Errors
@@ -43,16 +61,7 @@ pub fn place_disks<R: rand::Rng>(
     configuration: &Configuration,
     rng: &mut R,
 ) -> Result<Vec<[f64; 2]>> {
-    if packing_fraction > MAX_PLACEMENT_PACKING {
-        return Err(Error::out_of_range(
-            "phi",
-            packing_fraction,
-            format!(
-                "phi <= {MAX_PLACEMENT_PACKING} for the MD initial placement (free-area packing fraction; \
-                 hard disks crystallise above about 0.70)"
-            ),
-        ));
-    }
+    check_placement(packing_fraction)?;
     if packing_fraction <= INSERTION_LIMIT {
         if let Some(p) = random_insertion(count, radius, configuration, rng) {
             return Ok(p);

@@ -247,7 +247,7 @@ pub fn execute_with(
     resolved: &Resolved,
     progress: &dyn Progress,
 ) -> anyhow::Result<FieldOutput> {
-    check(settings, resolved)?;
+    check_settings(settings, resolved)?;
     let configuration = &resolved.configuration;
     let (centre, s) = centroid_and_extent(configuration);
     let window = settings
@@ -271,6 +271,8 @@ pub fn execute_with(
         settings.test_radius,
         settings.exclusion_factor,
     );
+    // The table before the grid, so that a bad `points` point stops the work before it starts.
+    let (table, warnings) = table_points(settings, &field, centre, s)?;
     let inside = |p: [f64; 2]| {
         p[0] >= window[0] && p[0] <= window[1] && p[1] >= window[2] && p[1] <= window[3]
     };
@@ -298,7 +300,6 @@ pub fn execute_with(
         &|n| progress.advance(n),
     );
     progress.end();
-    let (table, warnings) = table_points(settings, &field, centre, s)?;
     let mut output = FieldOutput {
         map,
         table,

@@ -223,7 +223,11 @@ pub fn check_wavenumbers(ks: &[f64], name: &str) -> crate::Result<()> {
     }
     for &k in ks {
         if !(k.is_finite() && (MIN_WAVENUMBER..=MAX_WAVENUMBER).contains(&k)) {
-            return Err(Error::out_of_range(name, k, "1e-9 <= k <= 1e6 (in 1/r)"));
+            return Err(Error::out_of_range(
+                name,
+                k,
+                format!("{MIN_WAVENUMBER:e} <= k <= {MAX_WAVENUMBER:e} (in 1/r)"),
+            ));
         }
     }
     Ok(())

@@ -112,6 +112,10 @@ fn is_normal(rule: &GeometryRule) -> bool {
     *rule == GeometryRule::Normal
 }
 
+/// The seeds of successive points are this far apart ([`ValidationPlan::replica_seed`]): at most this many
+/// replicas per point.
+const SEED_STRIDE: u64 = 1000;
+
 /// A pair of numbers from an array of exactly two (serde's fixed-size arrays take the first two of a longer
 /// array and drop the rest without a word).
 fn exactly_two<'de, D: serde::Deserializer<'de>>(
@@ -192,7 +196,7 @@ impl ValidationPlan {
     /// The seed of replica `replica` of the point at position `point_index` of [`ValidationPlan::points`]:
     /// `seed + 1000 point_index + replica`.
     pub fn replica_seed(&self, point_index: usize, replica: usize) -> u64 {
-        self.seed + 1000 * point_index as u64 + replica as u64
+        self.seed + SEED_STRIDE * point_index as u64 + replica as u64
     }
 
     /// Full mode: the intervals each replica runs, `full_intervals / replicas` rounded up.
@@ -249,7 +253,7 @@ impl ValidationPlan {
         }
         // Replica i of point j runs with seed + 1000 j + i: more than 1000 replicas would share seeds (and so
         // trajectories) with the next point.
-        if self.replicas > 1000 {
+        if self.replicas as u64 > SEED_STRIDE {
             return Err(Error::out_of_range(
                 "replicas",
                 self.replicas as f64,
@@ -293,8 +297,9 @@ impl ValidationPlan {
     /// The replica seeds `seed + 1000 j + i` ([`ValidationPlan::replica_seed`]) must all fit a `u64`: a seed so
     /// large that the last of them would pass 2^64 - 1 (and wrap to a small seed) is refused, naming the key.
     fn validate_seed(&self) -> Result<()> {
-        let points = self.pair_phis.len() + self.structure_phis.len() + 2 * self.triple_phis.len();
-        let offset = 1000 * (points.max(1) as u128 - 1) + (self.replicas.max(1) as u128 - 1);
+        let points = self.points()?.len();
+        let offset =
+            SEED_STRIDE as u128 * (points.max(1) as u128 - 1) + (self.replicas.max(1) as u128 - 1);
         if self.seed as u128 + offset > u64::MAX as u128 {
             let most = u64::MAX as u128 - offset.min(u64::MAX as u128);
             return Err(Error::invalid(

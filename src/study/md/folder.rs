@@ -216,22 +216,13 @@ pub fn describe_from(
         (Some(0.66), Some(0.8)),
     )?;
     // The placement limit, named as the flag or the file's key that set phi (the engine's own check names `phi`).
-    let most = crate::md::initial::MAX_PLACEMENT_PACKING;
-    if point.packing_fraction() > most {
-        let e = crate::Error::out_of_range(
-            if args.phi.is_some() { "--phi" } else { "phi" },
-            point.packing_fraction(),
-            format!(
-                "phi <= {most} for the MD initial placement (free-area packing fraction; hard disks crystallise \
-                 above about 0.70)"
-            ),
-        );
-        return Err(match (args.phi, path) {
+    crate::md::initial::check_placement(point.packing_fraction()).map_err(|e| {
+        match (args.phi, path) {
             (None, Some(path)) => crate::config::in_file(e, path),
-            _ => e,
+            (None, None) => e,
+            (Some(_), _) => flag_error(e),
         }
-        .into());
-    }
+    })?;
     let geometry = match geometry {
         Some(g) => g,
         None => match file.configuration(point.disk_radius())? {
@@ -280,9 +271,8 @@ pub fn describe_from(
         .into());
     }
     check_seeds(settings.seed, replicas).map_err(|e| match (args.seed, path) {
-        (Some(_), _) => flag_error(e),
         (None, Some(path)) => crate::config::in_file(e, path),
-        (None, None) => flag_error(e),
+        _ => flag_error(e),
     })?;
     Ok(RunDescription {
         version: env!("CARGO_PKG_VERSION").to_string(),

@@ -113,51 +113,63 @@ impl<'a> TestIntruderField<'a> {
     /// where it has one: the exclusion zone of a fixed intruder, a test intruder that cannot be placed there, or
     /// a failed force computation.
     pub fn undefined_at(&self, position: [f64; 2]) -> Option<String> {
-        if let Some((i, d)) = self.excluding(position) {
-            let c = &self.fixed.intruders()[i];
-            return Some(format!(
-                "it lies in the excluded zone of intruder {} at ({}, {}): centre distance {d:.4} < {} (R_{} + \
-                 R_test) = {} (the short-range zone the theory does not describe; --exclusion-factor sets it)",
-                c.name,
-                c.center[0],
-                c.center[1],
-                self.exclusion_factor,
-                c.name,
-                self.exclusion_radius(i)
-            ));
-        }
-        if !(position[0].is_finite() && position[1].is_finite()) {
-            return Some("it is not finite".into());
-        }
-        let l = self.fixed.box_side();
-        let wrapped = [position[0].rem_euclid(l), position[1].rem_euclid(l)];
-        let mut intruders = self.fixed.intruders().to_vec();
-        intruders.push(Intruder::new("test", wrapped[0], wrapped[1], self.radius));
-        match Configuration::new(l, intruders, 1.0) {
-            Err(e) => Some(format!("the test intruder cannot be placed there: {e}")),
-            Ok(configuration) => self
-                .table
-                .force_on(&configuration, configuration.intruders().len() - 1)
-                .err()
-                .map(|e| format!("the force there cannot be computed: {e}")),
-        }
+        let why = self.evaluate(position).err()?;
+        Some(match why {
+            Undefined::Excluded(i, d) => {
+                let c = &self.fixed.intruders()[i];
+                format!(
+                    "it lies in the excluded zone of intruder {} at ({}, {}): centre distance {d:.4} < {} (R_{} + \
+                     R_test) = {} (the short-range zone the theory does not describe; --exclusion-factor sets it)",
+                    c.name,
+                    c.center[0],
+                    c.center[1],
+                    self.exclusion_factor,
+                    c.name,
+                    self.exclusion_radius(i)
+                )
+            }
+            Undefined::NotFinite => "it is not finite".into(),
+            Undefined::Placement(e) => format!("the test intruder cannot be placed there: {e}"),
+            Undefined::Force(e) => format!("the force there cannot be computed: {e}"),
+        })
     }
 
     /// Force on the test intruder at `position` (T_0/r), or `None` if the point is excluded or the configuration
     /// with the test intruder is invalid there.
     pub fn force(&self, position: [f64; 2]) -> Option<[f64; 2]> {
-        if self.is_excluded(position) {
-            return None;
+        self.evaluate(position).ok()
+    }
+
+    /// The force at `position`, or why there is none (the one path of [`TestIntruderField::force`] and
+    /// [`TestIntruderField::undefined_at`]).
+    fn evaluate(&self, position: [f64; 2]) -> std::result::Result<[f64; 2], Undefined> {
+        if let Some((i, d)) = self.excluding(position) {
+            return Err(Undefined::Excluded(i, d));
+        }
+        if !(position[0].is_finite() && position[1].is_finite()) {
+            return Err(Undefined::NotFinite);
         }
         let l = self.fixed.box_side();
         let wrapped = [position[0].rem_euclid(l), position[1].rem_euclid(l)];
         let mut intruders = self.fixed.intruders().to_vec();
         intruders.push(Intruder::new("test", wrapped[0], wrapped[1], self.radius));
-        let configuration = Configuration::new(l, intruders, 1.0).ok()?;
+        let configuration = Configuration::new(l, intruders, 1.0).map_err(Undefined::Placement)?;
         self.table
             .force_on(&configuration, configuration.intruders().len() - 1)
-            .ok()
+            .map_err(Undefined::Force)
     }
+}
+
+/// Why the field of a test intruder has no value at a point.
+enum Undefined {
+    /// In the exclusion zone of fixed intruder `.0`, at centre distance `.1`.
+    Excluded(usize, f64),
+    /// A coordinate is not finite.
+    NotFinite,
+    /// The configuration with the test intruder there is invalid.
+    Placement(crate::error::Error),
+    /// The force computation failed.
+    Force(crate::error::Error),
 }
 
 #[cfg(test)]
